@@ -1,0 +1,27 @@
+#pragma once
+// Conformance suites: one per interface, run over every registered plugin of
+// that interface. Each register* function adds gtest cases named
+// "<Interface>Conformance/<plugin>.<Case>" through testing::RegisterTest; the
+// runner (surfscout-conformance) loads a plugin library, calls the matching
+// function for each plugin it registered, then runs the tests. Suites build the
+// plugin under test with its default parameters and check contracts, not speed.
+
+#include <string>
+
+#include "surfscout/registry.hpp"
+
+namespace surfscout::conformance {
+
+/// Registers the suite of `info.interface` for plugin `info.name`. The registry
+/// must outlive the test run. Returns false for an interface without a suite.
+bool registerSuite(const Registry& registry, const PluginInfo& info);
+
+void registerSensorSuite(const Registry& registry, const PluginInfo& info);
+void registerVolumetricMapSuite(const Registry& registry, const PluginInfo& info);
+void registerCollisionCheckerSuite(const Registry& registry, const PluginInfo& info);
+void registerSamplerSuite(const Registry& registry, const PluginInfo& info);
+void registerTourSolverSuite(const Registry& registry, const PluginInfo& info);
+void registerSurfaceModelSuite(const Registry& registry, const PluginInfo& info);
+void registerPlannerSuite(const Registry& registry, const PluginInfo& info);
+
+}  // namespace surfscout::conformance

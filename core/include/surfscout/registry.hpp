@@ -1,0 +1,90 @@
+#pragma once
+// Typed plugin registry keyed by (interface, name). Each interface class names
+// itself with `static constexpr const char* kInterfaceName`; add<I>() stores a
+// factory under I's key and create<I>() only ever reads entries stored under the
+// same key, so the downcast of the type-erased factory is checked by
+// construction (no dynamic_cast across library boundaries).
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "surfscout/params.hpp"
+
+namespace surfscout {
+
+class RegistryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The interfaces plugins can implement (the headers in surfscout/interfaces/).
+const std::vector<std::string>& knownInterfaces();
+
+struct PluginInfo {
+  std::string interface;
+  std::string name;
+  std::string doc;
+  ParamSpecs params;
+  std::string library;  // path of the shared library that registered it
+};
+
+/// Not thread safe: fill it at start-up, then only read.
+class Registry {
+ public:
+  /// Registers plugin `name` of interface I. Throws RegistryError on an unknown
+  /// interface, an empty or duplicate name, or an ill-formed parameter spec.
+  template <class I>
+  void add(std::string name, std::string doc, ParamSpecs params,
+           std::function<std::unique_ptr<I>(const ParamSet&)> factory) {
+    auto typed = std::make_unique<TypedFactory<I>>();
+    typed->make = std::move(factory);
+    addEntry(PluginInfo{I::kInterfaceName, std::move(name), std::move(doc), std::move(params), ""},
+             std::move(typed));
+  }
+
+  /// Builds plugin `choice.type` of interface I from validated parameters.
+  /// Throws RegistryError naming the known plugins of I when the name is unknown.
+  template <class I>
+  std::unique_ptr<I> create(const PluginChoice& choice) const {
+    const Entry& entry = lookup(I::kInterfaceName, choice.type);
+    const auto& typed = static_cast<const TypedFactory<I>&>(*entry.factory);
+    return typed.make(*choice.params);
+  }
+
+  /// nullptr when absent.
+  const PluginInfo* find(const std::string& interface, const std::string& name) const;
+  /// Sorted by (interface, name); all interfaces when `interface` is empty.
+  std::vector<const PluginInfo*> list(const std::string& interface = "") const;
+  std::vector<std::string> names(const std::string& interface) const;
+  std::size_t size() const { return entries_.size(); }
+
+  /// Moves every entry of `other` into this registry, stamping `library`.
+  /// All-or-nothing: on a duplicate nothing is merged and RegistryError is thrown.
+  void merge(Registry&& other, const std::string& library);
+
+ private:
+  struct FactoryBase {
+    virtual ~FactoryBase() = default;
+  };
+  template <class I>
+  struct TypedFactory : FactoryBase {
+    std::function<std::unique_ptr<I>(const ParamSet&)> make;
+  };
+  struct Entry {
+    PluginInfo info;
+    std::unique_ptr<FactoryBase> factory;
+  };
+  using Key = std::pair<std::string, std::string>;
+
+  void addEntry(PluginInfo info, std::unique_ptr<FactoryBase> factory);
+  const Entry& lookup(const std::string& interface, const std::string& name) const;
+
+  std::map<Key, Entry> entries_;
+};
+
+}  // namespace surfscout

@@ -1,0 +1,552 @@
+#include "surfscout/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "surfscout/plugin_host.hpp"
+#include "surfscout/registry.hpp"
+
+namespace surfscout {
+
+std::string Diagnostic::format() const {
+  std::ostringstream out;
+  out << source;
+  if (line > 0) out << ":" << line << ":" << column;
+  out << ": " << (path.empty() ? "<root>" : path);
+  if (!value.empty()) out << " = " << value;
+  out << ": " << rule;
+  return out.str();
+}
+
+namespace {
+
+std::string joinDiagnostics(const std::vector<Diagnostic>& diagnostics) {
+  std::string text = std::to_string(diagnostics.size()) + " config error" +
+                     (diagnostics.size() == 1 ? "" : "s") + ":";
+  for (const auto& d : diagnostics) text += "\n  " + d.format();
+  return text;
+}
+
+std::string joinPath(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string describe(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "null";
+  if (node.IsScalar()) return node.Scalar();
+  if (node.IsSequence()) return "<list>";
+  return "<map>";
+}
+
+std::optional<double> parseDouble(const std::string& text) {
+  double value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::optional<long long> parseInt(const std::string& text) {
+  long long value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return value;
+}
+
+class Validator {
+ public:
+  Validator(const Registry& registry, std::string source, std::filesystem::path base_dir,
+            std::map<std::string, std::string> overrides)
+      : registry_(registry),
+        source_(std::move(source)),
+        base_dir_(std::move(base_dir)),
+        overrides_(std::move(overrides)) {}
+
+  std::vector<Diagnostic>& diagnostics() { return diagnostics_; }
+
+  void report(const YAML::Node& node, const std::string& path, std::string value,
+              std::string rule) {
+    Diagnostic d;
+    d.path = path;
+    d.value = std::move(value);
+    d.rule = std::move(rule);
+    if (const auto* set = overrideFor(path)) {
+      d.source = *set;
+    } else {
+      d.source = source_;
+      if (node && node.Mark().line >= 0) {
+        d.line = node.Mark().line + 1;
+        d.column = node.Mark().column + 1;
+      }
+    }
+    diagnostics_.push_back(std::move(d));
+  }
+
+  ParamSet validateMap(const YAML::Node& node, const ParamSpecs& specs, const std::string& path,
+                       bool has_type_key) {
+    ParamSet out;
+    out.owner = path;
+    const bool absent = !node || node.IsNull();
+    if (!absent && !node.IsMap()) {
+      report(node, path, describe(node), "expected a map");
+      return out;
+    }
+    std::set<std::string> seen;
+    if (!absent) {
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const std::string key = it->first.Scalar();
+        const std::string key_path = joinPath(path, key);
+        if (!seen.insert(key).second) {
+          report(it->first, key_path, "", "duplicate key");
+          continue;
+        }
+        if (has_type_key && key == "type") continue;
+        if (!specs.find(key)) report(it->first, key_path, "", unknownKeyRule(key, specs));
+      }
+    }
+    for (const auto& spec : specs.specs()) {
+      const std::string key_path = joinPath(path, spec.name);
+      const YAML::Node child = absent ? YAML::Node() : node[spec.name];
+      if (child.IsDefined() && !absent) {
+        if (auto value = validateValue(child, spec, key_path)) out.values[spec.name] = *value;
+      } else if (spec.type == ParamType::kPlugin || spec.type == ParamType::kSection) {
+        if (auto value = validateValue(YAML::Node(), spec, key_path)) {
+          out.values[spec.name] = *value;
+        }
+      } else if (spec.default_value) {
+        out.values[spec.name] = *spec.default_value;
+      } else {
+        report(node, key_path, "", "missing required key (" + spec.rule() + ")");
+      }
+    }
+    return out;
+  }
+
+ private:
+  const std::string* overrideFor(const std::string& path) const {
+    for (const auto& [set_path, text] : overrides_) {
+      if (path == set_path || path.starts_with(set_path + ".")) return &text;
+    }
+    return nullptr;
+  }
+
+  std::string unknownKeyRule(const std::string& key, const ParamSpecs& specs) const {
+    std::string known, closest;
+    std::size_t best = 3;  // suggest only near misses
+    for (const auto& spec : specs.specs()) {
+      known += (known.empty() ? "" : ", ") + spec.name;
+      if (const std::size_t d = editDistance(key, spec.name); d < best) {
+        best = d;
+        closest = spec.name;
+      }
+    }
+    std::string rule = "unknown key";
+    if (!closest.empty()) rule += " (did you mean '" + closest + "'?)";
+    return rule + "; known keys: " + (known.empty() ? "(none)" : known);
+  }
+
+  bool checkRange(const YAML::Node& node, const ParamSpec& spec, const std::string& path,
+                  double x, const std::string& text) {
+    if ((spec.min && x < *spec.min) || (spec.max && x > *spec.max)) {
+      report(node, path, text, "out of range: " + spec.rule());
+      return false;
+    }
+    return true;
+  }
+
+  std::optional<ParamValue> validateValue(const YAML::Node& node, const ParamSpec& spec,
+                                          const std::string& path) {
+    const bool scalar = node && node.IsScalar();
+    const std::string text = describe(node);
+    switch (spec.type) {
+      case ParamType::kBool:
+        if (scalar && (text == "true" || text == "false")) return text == "true";
+        break;
+      case ParamType::kInt:
+        if (scalar) {
+          if (auto x = parseInt(text)) {
+            if (!checkRange(node, spec, path, static_cast<double>(*x), text)) return std::nullopt;
+            return *x;
+          }
+        }
+        break;
+      case ParamType::kDouble:
+        if (scalar) {
+          if (auto x = parseDouble(text)) {
+            if (!checkRange(node, spec, path, *x, text)) return std::nullopt;
+            return *x;
+          }
+        }
+        break;
+      case ParamType::kString:
+        if (scalar) {
+          if (!spec.allowed.empty() &&
+              std::find(spec.allowed.begin(), spec.allowed.end(), text) == spec.allowed.end()) {
+            report(node, path, text, "not allowed: " + spec.rule());
+            return std::nullopt;
+          }
+          return text;
+        }
+        break;
+      case ParamType::kPath:
+        if (scalar) return resolvePath(text, path);
+        break;
+      case ParamType::kDoubleList:
+        return validateList(node, spec, path);
+      case ParamType::kStringList:
+        if (node && node.IsSequence()) {
+          std::vector<std::string> items;
+          bool ok = true;
+          for (std::size_t i = 0; i < node.size(); ++i) {
+            if (!node[i].IsScalar()) {
+              report(node[i], path + "[" + std::to_string(i) + "]", describe(node[i]),
+                     "expected a string");
+              ok = false;
+            } else {
+              items.push_back(node[i].Scalar());
+            }
+          }
+          if (ok) return items;
+          return std::nullopt;
+        }
+        break;
+      case ParamType::kPlugin:
+        return validatePlugin(node, spec, path);
+      case ParamType::kSection:
+        return Section{std::make_shared<const ParamSet>(
+            validateMap(node, *spec.section, path, /*has_type_key=*/false))};
+    }
+    report(node, path, text, spec.rule());
+    return std::nullopt;
+  }
+
+  std::string resolvePath(const std::string& text, const std::string& path) const {
+    if (text.empty()) return text;
+    std::filesystem::path p(text);
+    if (p.is_absolute()) return p.lexically_normal().string();
+    const std::filesystem::path base =
+        overrideFor(path) ? std::filesystem::current_path() : base_dir_;
+    return (base / p).lexically_normal().string();
+  }
+
+  std::optional<ParamValue> validateList(const YAML::Node& node, const ParamSpec& spec,
+                                         const std::string& path) {
+    if (!node || !node.IsSequence()) {
+      report(node, path, describe(node), spec.rule());
+      return std::nullopt;
+    }
+    if (spec.list_size && node.size() != spec.list_size) {
+      report(node, path, "<list of " + std::to_string(node.size()) + ">", spec.rule());
+      return std::nullopt;
+    }
+    std::vector<double> items;
+    bool ok = true;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string item_path = path + "[" + std::to_string(i) + "]";
+      auto x = node[i].IsScalar() ? parseDouble(node[i].Scalar()) : std::nullopt;
+      if (!x) {
+        report(node[i], item_path, describe(node[i]), spec.rule());
+        ok = false;
+      } else if (!checkRange(node[i], spec, item_path, *x, node[i].Scalar())) {
+        ok = false;
+      } else {
+        items.push_back(*x);
+      }
+    }
+    if (!ok) return std::nullopt;
+    return items;
+  }
+
+  std::optional<ParamValue> validatePlugin(const YAML::Node& node, const ParamSpec& spec,
+                                           const std::string& path) {
+    const bool absent = !node || node.IsNull();
+    if (!absent && !node.IsMap()) {
+      report(node, path, describe(node), spec.rule());
+      return std::nullopt;
+    }
+    std::string type = std::get<PluginChoice>(*spec.default_value).type;
+    YAML::Node type_node = node;
+    if (!absent && node["type"]) {
+      type_node = node["type"];
+      if (!type_node.IsScalar()) {
+        report(type_node, joinPath(path, "type"), describe(type_node), "expected a plugin name");
+        return std::nullopt;
+      }
+      type = type_node.Scalar();
+    }
+    if (type.empty()) {
+      report(node, joinPath(path, "type"), "", "missing required key (" + spec.rule() + ")");
+      return std::nullopt;
+    }
+    const PluginInfo* info = registry_.find(spec.plugin_interface, type);
+    if (!info) {
+      std::string known;
+      for (const auto& name : registry_.names(spec.plugin_interface)) {
+        known += (known.empty() ? "" : ", ") + name;
+      }
+      report(type_node, joinPath(path, "type"), type,
+             "unknown " + spec.plugin_interface + " plugin; known: " +
+                 (known.empty() ? "(none loaded)" : known));
+      return std::nullopt;
+    }
+    auto params = std::make_shared<ParamSet>(validateMap(node, info->params, path, true));
+    return PluginChoice{type, std::move(params)};
+  }
+
+  const Registry& registry_;
+  std::string source_;
+  std::filesystem::path base_dir_;
+  std::map<std::string, std::string> overrides_;
+  std::vector<Diagnostic> diagnostics_;
+};
+
+std::vector<std::string> splitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::stringstream in(path);
+  std::string part;
+  while (std::getline(in, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+// Applies one --set to the tree; returns a diagnostic when it cannot.
+std::optional<Diagnostic> applyOverride(YAML::Node& root, const Override& o,
+                                        const std::string& source) {
+  auto fail = [&](std::string rule) {
+    return Diagnostic{source, 0, 0, o.path, o.value, std::move(rule)};
+  };
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    return fail("value is not valid YAML: " + e.msg);
+  }
+  const auto parts = splitPath(o.path);
+  YAML::Node cursor = root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = cursor[parts[i]];
+    if (!next || next.IsNull()) {
+      cursor[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    } else if (!next.IsMap()) {
+      return fail("cannot set a key inside '" + parts[i] + "', which is not a map");
+    }
+    cursor.reset(cursor[parts[i]]);
+  }
+  cursor[parts.back()] = value;
+  return std::nullopt;
+}
+
+LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file,
+                      const std::string& source, const std::filesystem::path& base_dir,
+                      const std::vector<Override>& overrides, const ParamSpecs& schema,
+                      PluginHost& host) {
+  std::vector<Diagnostic> early;
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) {
+    throw ConfigError({Diagnostic{source, root.Mark().line + 1, root.Mark().column + 1, "",
+                                  describe(root), "the config must be a map"}});
+  }
+  std::map<std::string, std::string> override_sources;
+  for (const auto& o : overrides) {
+    const std::string text = "--set " + o.path + "=" + o.value;
+    if (auto d = applyOverride(root, o, text)) {
+      early.push_back(*d);
+    } else {
+      override_sources[o.path] = text;
+    }
+  }
+  // plugin_paths must be loaded before the plugin sections can be checked.
+  Validator validator(host.registry(), source, base_dir, override_sources);
+  if (const ParamSpec* spec = schema.find("plugin_paths")) {
+    ParamSpecs only;
+    only.textList(spec->name, {}, spec->doc);
+    YAML::Node subset(YAML::NodeType::Map);
+    if (root["plugin_paths"]) subset["plugin_paths"] = root["plugin_paths"];
+    ParamSet paths = validator.validateMap(subset, only, "", false);
+    if (validator.diagnostics().empty()) {
+      const auto& list = paths.getTextList("plugin_paths");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        std::filesystem::path p(list[i]);
+        if (p.is_relative()) p = base_dir / p;
+        const std::size_t before = host.errors().size();
+        if (std::filesystem::is_directory(p)) {
+          host.loadDirectory(p);
+        } else {
+          host.loadLibrary(p);
+        }
+        for (std::size_t e = before; e < host.errors().size(); ++e) {
+          validator.report(root["plugin_paths"][i], "plugin_paths[" + std::to_string(i) + "]",
+                           host.errors()[e].path, "cannot load plugin: " + host.errors()[e].reason);
+        }
+      }
+    }
+    early.insert(early.end(), validator.diagnostics().begin(), validator.diagnostics().end());
+    validator.diagnostics().clear();
+  }
+  LoadedConfig config;
+  config.file = file;
+  config.root = validator.validateMap(root, schema, "", false);
+  early.insert(early.end(), validator.diagnostics().begin(), validator.diagnostics().end());
+  if (!early.empty()) throw ConfigError(std::move(early));
+  return config;
+}
+
+void emit(YAML::Emitter& out, const ParamSet& params);
+
+void emitValue(YAML::Emitter& out, const ParamValue& value) {
+  std::visit(
+      [&out](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, PluginChoice>) {
+          out << YAML::BeginMap << YAML::Key << "type" << YAML::Value << v.type;
+          if (v.params) {
+            for (const auto& [key, child] : v.params->values) {
+              out << YAML::Key << key << YAML::Value;
+              emitValue(out, child);
+            }
+          }
+          out << YAML::EndMap;
+        } else if constexpr (std::is_same_v<T, Section>) {
+          emit(out, *v.params);
+        } else if constexpr (std::is_same_v<T, std::vector<double>> ||
+                             std::is_same_v<T, std::vector<std::string>>) {
+          out << YAML::Flow << YAML::BeginSeq;
+          for (const auto& item : v) out << item;
+          out << YAML::EndSeq;
+        } else {
+          out << v;
+        }
+      },
+      value);
+}
+
+void emit(YAML::Emitter& out, const ParamSet& params) {
+  out << YAML::BeginMap;
+  for (const auto& [key, value] : params.values) {
+    out << YAML::Key << key << YAML::Value;
+    emitValue(out, value);
+  }
+  out << YAML::EndMap;
+}
+
+ParamSet defaultsOf(const Registry& registry, const ParamSpecs& specs, const std::string& owner);
+
+ParamValue defaultValueOf(const Registry& registry, const ParamSpec& spec,
+                          const std::string& owner) {
+  if (spec.type == ParamType::kPlugin) {
+    return defaultChoice(registry, spec.plugin_interface,
+                         std::get<PluginChoice>(*spec.default_value).type);
+  }
+  if (spec.type == ParamType::kSection) {
+    return Section{std::make_shared<const ParamSet>(
+        defaultsOf(registry, *spec.section, joinPath(owner, spec.name)))};
+  }
+  if (!spec.default_value) {
+    throw RegistryError(joinPath(owner, spec.name) + " has no default value");
+  }
+  return *spec.default_value;
+}
+
+ParamSet defaultsOf(const Registry& registry, const ParamSpecs& specs, const std::string& owner) {
+  ParamSet out;
+  out.owner = owner;
+  for (const auto& spec : specs.specs()) {
+    out.values[spec.name] = defaultValueOf(registry, spec, owner);
+  }
+  return out;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(joinDiagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+Override parseOverride(const std::string& arg) {
+  const auto eq = arg.find('=');
+  const std::string path = arg.substr(0, eq);
+  const auto parts = splitPath(path);
+  const bool empty_part =
+      std::any_of(parts.begin(), parts.end(), [](const auto& p) { return p.empty(); });
+  if (eq == std::string::npos || path.empty() || empty_part || path.back() == '.') {
+    throw ConfigError({Diagnostic{"--set " + arg, 0, 0, path, "",
+                                  "expected key.path=value, e.g. planner.lambda=0.5"}});
+  }
+  return Override{path, arg.substr(eq + 1)};
+}
+
+PluginChoice defaultChoice(const Registry& registry, const std::string& interface,
+                           const std::string& name) {
+  const PluginInfo* info = registry.find(interface, name);
+  if (!info) {
+    std::string known;
+    for (const auto& n : registry.names(interface)) known += (known.empty() ? "" : ", ") + n;
+    throw RegistryError("unknown " + interface + " plugin '" + name +
+                        "'; known: " + (known.empty() ? "(none loaded)" : known));
+  }
+  return PluginChoice{name, std::make_shared<const ParamSet>(
+                                defaultsOf(registry, info->params, interface + ":" + name))};
+}
+
+LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,
+                        const ParamSpecs& schema, PluginHost& host) {
+  const std::string source = file.string();
+  std::ifstream in(file);
+  if (!in) {
+    throw ConfigError({Diagnostic{source, 0, 0, "", "", "cannot open the config file"}});
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({Diagnostic{source, e.mark.line + 1, e.mark.column + 1, "", "",
+                                  "YAML syntax error: " + e.msg}});
+  }
+  const auto base_dir = std::filesystem::absolute(file).parent_path();
+  return loadTree(root, file, source, base_dir, overrides, schema, host);
+}
+
+LoadedConfig loadConfigText(const std::string& text, const std::string& source_name,
+                            const std::vector<Override>& overrides, const ParamSpecs& schema,
+                            PluginHost& host) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({Diagnostic{source_name, e.mark.line + 1, e.mark.column + 1, "", "",
+                                  "YAML syntax error: " + e.msg}});
+  }
+  return loadTree(root, source_name, source_name, std::filesystem::current_path(), overrides,
+                  schema, host);
+}
+
+std::string toYaml(const ParamSet& params) {
+  YAML::Emitter out;
+  emit(out, params);
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace surfscout
