@@ -26,7 +26,9 @@ set(SURFSCOUT_DATA_OUTPUT_DIR ${PROJECT_BINARY_DIR}/share/surfscout)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
-set(SURFSCOUT_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+# -Wrestrict is off: GCC 12 reports false positives inside libstdc++'s
+# std::string operator+ at -O3 (GCC bug 105329).
+set(SURFSCOUT_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-restrict)
 set(SURFSCOUT_SANITIZE_FLAGS "")
 if(SURFSCOUT_ASAN)
   list(APPEND SURFSCOUT_SANITIZE_FLAGS -fsanitize=address -fno-omit-frame-pointer)

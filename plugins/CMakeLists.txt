@@ -1,1 +1,5 @@
 # One folder per plugin library.
+add_subdirectory(rrt_sampler)
+add_subdirectory(rh_nbv)
+add_subdirectory(octomap_map)
+add_subdirectory(fcl_collision)

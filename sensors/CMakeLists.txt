@@ -1,1 +1,2 @@
 # Sensor plugins.
+add_subdirectory(depth_camera)

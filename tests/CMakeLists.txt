@@ -1,1 +1,4 @@
+add_subdirectory(plugins)
 add_subdirectory(unit)
+add_subdirectory(integration)
+add_subdirectory(cmake_export)

@@ -244,7 +244,8 @@ class Validator {
   }
 
   std::string resolvePath(const std::string& text, const std::string& path) const {
-    if (text.empty()) return text;
+    // Empty means "the bundled default"; "builtin:NAME" names a generated resource.
+    if (text.empty() || text.starts_with("builtin:")) return text;
     std::filesystem::path p(text);
     if (p.is_absolute()) return p.lexically_normal().string();
     const std::filesystem::path base =
@@ -288,9 +289,11 @@ class Validator {
       return std::nullopt;
     }
     std::string type = std::get<PluginChoice>(*spec.default_value).type;
-    YAML::Node type_node = node;
-    if (!absent && node["type"]) {
-      type_node = node["type"];
+    const bool has_type = !absent && node["type"];
+    // A fresh node, not an assignment: yaml-cpp's operator= writes through to
+    // the node referred to.
+    const YAML::Node type_node = has_type ? node["type"] : node;
+    if (has_type) {
       if (!type_node.IsScalar()) {
         report(type_node, joinPath(path, "type"), describe(type_node), "expected a plugin name");
         return std::nullopt;
@@ -363,7 +366,7 @@ LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file,
                       const std::vector<Override>& overrides, const ParamSpecs& schema,
                       PluginHost& host) {
   std::vector<Diagnostic> early;
-  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root || root.IsNull()) root.reset(YAML::Node(YAML::NodeType::Map));
   if (!root.IsMap()) {
     throw ConfigError({Diagnostic{source, root.Mark().line + 1, root.Mark().column + 1, "",
                                   describe(root), "the config must be a map"}});

@@ -33,7 +33,9 @@ std::filesystem::path PluginHost::dataDir() {
 }
 
 bool PluginHost::loadLibrary(const std::filesystem::path& path) {
-  const std::string where = path.string();
+  std::error_code ec;
+  const auto canonical = std::filesystem::weakly_canonical(path, ec);
+  const std::string where = ec ? path.string() : canonical.string();
   auto fail = [&](std::string reason) {
     errors_.push_back(LoadError{where, std::move(reason)});
     return false;

@@ -1,1 +1,209 @@
-int main() { return 0; }
+// The surfscout command line: plugins, validate, run.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+#include "surfscout/config.hpp"
+#include "surfscout/experiment.hpp"
+#include "surfscout/plugin_host.hpp"
+#include "surfscout/registry.hpp"
+#include "surfscout/robot.hpp"
+#include "surfscout/scene.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+using nlohmann::json;
+using surfscout::ParamSpec;
+using surfscout::ParamSpecs;
+using surfscout::ParamType;
+
+json valueToJson(const surfscout::ParamValue& value) {
+  return std::visit(
+      [](const auto& v) -> json {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, surfscout::PluginChoice>) {
+          return json{{"type", v.type}};
+        } else if constexpr (std::is_same_v<T, surfscout::Section>) {
+          return json::object();
+        } else {
+          return json(v);
+        }
+      },
+      value);
+}
+
+json specsToJson(const ParamSpecs& specs) {
+  json out = json::array();
+  for (const ParamSpec& spec : specs.specs()) {
+    json p{{"name", spec.name}, {"type", surfscout::toString(spec.type)},
+           {"unit", spec.unit}, {"doc", spec.doc}, {"rule", spec.rule()}};
+    p["required"] = !spec.default_value.has_value();
+    if (spec.default_value) p["default"] = valueToJson(*spec.default_value);
+    if (spec.min) p["min"] = *spec.min;
+    if (spec.max) p["max"] = *spec.max;
+    if (!spec.allowed.empty()) p["allowed"] = spec.allowed;
+    if (spec.list_size) p["size"] = spec.list_size;
+    if (spec.type == ParamType::kPlugin) p["interface"] = spec.plugin_interface;
+    if (spec.section) p["keys"] = specsToJson(*spec.section);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+void printSpecsText(const ParamSpecs& specs, const std::string& indent) {
+  for (const ParamSpec& spec : specs.specs()) {
+    std::cout << indent << spec.name << " (" << surfscout::toString(spec.type);
+    if (!spec.unit.empty()) std::cout << ", " << spec.unit;
+    std::cout << ")";
+    if (spec.default_value && spec.type != ParamType::kSection) {
+      std::cout << " = " << valueToJson(*spec.default_value).dump();
+    } else if (!spec.default_value) {
+      std::cout << " [required]";
+    }
+    std::cout << ": " << spec.doc << " [" << spec.rule() << "]\n";
+    if (spec.section) printSpecsText(*spec.section, indent + "  ");
+  }
+}
+
+void reportLoadErrors(const surfscout::PluginHost& host) {
+  for (const auto& e : host.errors()) {
+    std::cerr << "warning: plugin library " << e.path << ": " << e.reason << "\n";
+  }
+}
+
+int cmdPlugins(bool as_json) {
+  surfscout::PluginHost host;
+  host.loadDefaultPaths();
+  reportLoadErrors(host);
+  if (as_json) {
+    json out;
+    out["version"] = surfscout::versionString();
+    out["core_sections"] = specsToJson(surfscout::experimentSchema());
+    json interfaces = json::object();
+    for (const auto& interface : surfscout::knownInterfaces()) {
+      json plugins = json::array();
+      for (const auto* info : host.registry().list(interface)) {
+        plugins.push_back(json{{"name", info->name}, {"doc", info->doc},
+                               {"library", info->library},
+                               {"parameters", specsToJson(info->params)}});
+      }
+      interfaces[interface] = std::move(plugins);
+    }
+    out["interfaces"] = std::move(interfaces);
+    out["load_errors"] = json::array();
+    for (const auto& e : host.errors()) {
+      out["load_errors"].push_back(json{{"path", e.path}, {"reason", e.reason}});
+    }
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  for (const auto& interface : surfscout::knownInterfaces()) {
+    std::cout << interface << ":\n";
+    const auto plugins = host.registry().list(interface);
+    if (plugins.empty()) std::cout << "  (none)\n";
+    for (const auto* info : plugins) {
+      std::cout << "  " << info->name << " - " << info->doc << "\n";
+      printSpecsText(info->params, "      ");
+    }
+  }
+  return 0;
+}
+
+std::vector<surfscout::Override> parseOverrides(const std::vector<std::string>& sets,
+                                                std::optional<long long> seed) {
+  std::vector<surfscout::Override> overrides;
+  for (const auto& s : sets) overrides.push_back(surfscout::parseOverride(s));
+  if (seed) overrides.push_back({"seed", std::to_string(*seed)});
+  return overrides;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"surfscout: surface-based exploration planners in a headless simulator"};
+  app.set_version_flag("--version", surfscout::versionString());
+  app.require_subcommand(1);
+
+  auto* plugins = app.add_subcommand("plugins", "List every registered plugin and its parameters");
+  bool as_json = false;
+  plugins->add_flag("--json", as_json, "Machine-readable output");
+
+  auto* validate = app.add_subcommand("validate", "Check a config without running it");
+  std::string validate_file;
+  std::vector<std::string> validate_sets;
+  validate->add_option("config", validate_file, "Experiment config (YAML)")->required();
+  validate->add_option("--set", validate_sets, "Override a key: a.b.c=VALUE (repeatable)");
+
+  auto* run = app.add_subcommand("run", "Run one exploration and write its results folder");
+  std::string run_file, out_dir = "results/run";
+  std::vector<std::string> run_sets;
+  std::optional<long long> seed;
+  bool no_progress = false;
+  run->add_option("config", run_file, "Experiment config (YAML)")->required();
+  run->add_option("--seed", seed, "Random seed (overrides the config's seed)");
+  run->add_option("--out", out_dir, "Results folder")->capture_default_str();
+  run->add_option("--set", run_sets, "Override a key: a.b.c=VALUE (repeatable)");
+  run->add_flag("--no-progress", no_progress, "Plain log lines even on a terminal");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (plugins->parsed()) return cmdPlugins(as_json);
+    surfscout::PluginHost host;
+    host.loadDefaultPaths();
+    reportLoadErrors(host);
+    const auto schema = surfscout::experimentSchema();
+    if (validate->parsed()) {
+      const auto config = surfscout::loadConfig(validate_file, parseOverrides(validate_sets, {}),
+                                                schema, host);
+      const auto& root = config.root;
+      std::cout << validate_file << ": OK (planner " << root.getPlugin("planner").type
+                << ", map " << root.getPlugin("map").type << ", sensor "
+                << root.getPlugin("sensor").type << ", scene "
+                << root.getSection("scene").getString("mesh") << ", seed "
+                << root.getInt("seed") << ")\n";
+      return 0;
+    }
+    if (run->parsed()) {
+      const auto config =
+          surfscout::loadConfig(run_file, parseOverrides(run_sets, seed), schema, host);
+      surfscout::RunOptions options;
+      options.out_dir = out_dir;
+      options.progress_bar = !no_progress && isatty(fileno(stderr));
+      options.config_text = readFile(run_file);
+      const auto outcome = surfscout::runExperiment(config, host, options);
+      std::cout << "results: " << std::filesystem::absolute(out_dir).string() << "\n";
+      return outcome.collisions == 0 ? 0 : 1;
+    }
+  } catch (const surfscout::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const surfscout::SceneError& e) {
+    std::cerr << "scene error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const surfscout::RobotError& e) {
+    std::cerr << "robot error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const surfscout::RegistryError& e) {
+    std::cerr << "plugin error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -9,6 +9,9 @@ foreach(src ${SURFSCOUT_UNIT_TESTS})
   target_compile_definitions(${name} PRIVATE
     SURFSCOUT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     SURFSCOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SURFSCOUT_PLUGIN_DIR="${SURFSCOUT_PLUGIN_OUTPUT_DIR}")
+    SURFSCOUT_PLUGIN_DIR="${SURFSCOUT_PLUGIN_OUTPUT_DIR}"
+    SURFSCOUT_TEST_PLUGIN_DIR="${SURFSCOUT_TEST_PLUGIN_DIR}")
+  add_dependencies(${name} test_good test_abi_mismatch test_missing_register
+                   test_throwing_register test_duplicate_rrt test_bad_interface)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()

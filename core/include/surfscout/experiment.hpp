@@ -1,0 +1,46 @@
+#pragma once
+// One exploration run: builds the scene and the plugins a validated config
+// chooses, flies the robot until the stop rule, and writes the results folder.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "surfscout/config.hpp"
+#include "surfscout/params.hpp"
+
+namespace surfscout {
+
+class PluginHost;
+
+/// The schema of a whole experiment config: seed, plugin_paths, the core
+/// sections (scene, robot, run) and one plugin slot per interface in use.
+ParamSpecs experimentSchema();
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool progress_bar = false;  // redraw one terminal line instead of log lines
+  std::string config_text;    // the file as written, kept beside the results
+};
+
+struct RunOutcome {
+  std::string terminated_by;  // "explored_fraction", "time_limit", "planner_done", ...
+  double explored_free_fraction = 0;
+  std::size_t collisions = 0;
+};
+
+/// Throws SceneError/RobotError/RegistryError for bad inputs found while
+/// building; results already written are never left half-written.
+RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
+                         const RunOptions& options);
+
+/// Writes `text` to `file` through a temporary file and a rename, so readers
+/// never see a half-written file.
+void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
+
+/// Version and git revision of this build, e.g. "0.1.0 (a1b2c3d4e5f6)".
+std::string versionString();
+std::string gitRevision();
+
+}  // namespace surfscout

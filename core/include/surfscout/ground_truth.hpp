@@ -1,0 +1,60 @@
+#pragma once
+// The referee's view of free space: the box V voxelised, every voxel the
+// structure's surface touches marked as structure, and the rest split into
+// the free space reachable from the start (what a perfect explorer could map)
+// and pockets sealed off by the structure (enclosed, never counted as free).
+// The stop criterion and the explored fraction are measured against it.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "surfscout/types.hpp"
+
+namespace surfscout {
+
+/// Voxel grid anchored at box_W.min; voxel (i, j, k) is the cube
+/// box_W.min + [i, i+1) x [j, j+1) x [k, k+1) times resolution_m. The last
+/// layer may stick out of box_W when its size is not a multiple of the
+/// resolution. Immutable once computed; safe to read from several threads.
+struct FreeSpaceGroundTruth {
+  double resolution_m = 0;
+  Aabb box_W;
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();
+  /// One flag per voxel, x fastest then y then z (index = i + dims.x * (j + dims.y * k)):
+  /// 1 = free and 6-connected to the start voxel, 0 = structure or enclosed.
+  std::vector<std::uint8_t> free;
+  std::size_t free_count = 0;
+  double free_volume_m3 = 0;       // free_count voxels
+  double structure_volume_m3 = 0;  // voxels whose closed cube intersects a triangle
+  double enclosed_volume_m3 = 0;   // non-structure voxels not reachable from the start
+
+  /// Index of the voxel holding p_W. Points outside the grid give an index
+  /// outside [0, dims) on the offending axis (clamped to -1 or dims).
+  Eigen::Vector3i voxelOf(const Vec3& p_W) const;
+  /// Centre of voxel `index` in W (any index, inside the grid or not).
+  Vec3 centerOf(const Eigen::Vector3i& index) const;
+  /// True when p_W lies in a reachable free voxel; false outside the grid.
+  bool isFree(const Vec3& p_W) const;
+};
+
+/// Exact overlap test of a triangle and a closed box (separating axis theorem,
+/// Akenine-Möller 2001): touching counts as overlapping.
+bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box);
+
+/// Voxelises `box_W` at `resolution_m`, marks structure voxels (exact
+/// triangle-cube overlap), and flood-fills (6-connected) the free space from
+/// the voxel of `start_W`. Triangles outside the box are ignored. Throws
+/// SceneError when the resolution is not positive, the box is empty, the grid
+/// would exceed 2^31 voxels, the start lies outside the box, or the start
+/// voxel is structure. Cost: O(voxels + surface area / resolution^2).
+FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& box_W,
+                                      const Vec3& start_W, double resolution_m);
+
+/// How many ground-truth free voxels have a centre that `is_known_free` calls
+/// free (the explored fraction's numerator). Calls the predicate once per free
+/// voxel, from the calling thread.
+std::size_t countMappedFree(const FreeSpaceGroundTruth& ground_truth,
+                            const std::function<bool(const Vec3&)>& is_known_free);
+
+}  // namespace surfscout

@@ -1,0 +1,465 @@
+#include "surfscout/experiment.hpp"
+
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "surfscout/collision_audit.hpp"
+#include "surfscout/ground_truth.hpp"
+#include "surfscout/git_revision.hpp"
+#include "surfscout/interfaces/collision_checker.hpp"
+#include "surfscout/interfaces/planner.hpp"
+#include "surfscout/interfaces/sensor.hpp"
+#include "surfscout/interfaces/volumetric_map.hpp"
+#include "surfscout/plugin_host.hpp"
+#include "surfscout/robot.hpp"
+#include "surfscout/scene.hpp"
+
+namespace surfscout {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+ParamSpecs runParamSpecs() {
+  ParamSpecs specs;
+  specs.real("max_time_s", 7200, 1, 1e7, "s", "Simulated-time limit of the run")
+      .real("stop_explored_fraction", 0.9, 0.01, 1.0, "",
+            "Stop once this fraction of the true free space is mapped free")
+      .real("explored_check_interval_s", 10, 0.1, 1e5, "s",
+            "Simulated time between two measurements of the explored fraction")
+      .boolean("initial_spin", true,
+               "Turn a full circle in place before planning, so the first plan sees around")
+      .integer("max_consecutive_plan_failures", 10, 1, 1000, "",
+               "Give up after this many plans in a row that yield no executable motion")
+      .boolean("save_octomap", true, "Write the final map as octomap.bt");
+  return specs;
+}
+
+double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+/// Accumulates CPU time into a named slot for as long as it lives.
+class CpuTimer {
+ public:
+  CpuTimer(std::map<std::string, double>& slots, const std::string& name)
+      : slot_(slots[name]), start_(cpuSeconds()) {}
+  ~CpuTimer() { slot_ += cpuSeconds() - start_; }
+
+ private:
+  double& slot_;
+  double start_;
+};
+
+std::string formatDuration(double s) {
+  std::ostringstream out;
+  const long total = static_cast<long>(std::lround(s));
+  out << total / 3600 << ":" << std::setw(2) << std::setfill('0') << (total / 60) % 60 << ":"
+      << std::setw(2) << std::setfill('0') << total % 60;
+  return out.str();
+}
+
+/// The simulated flight: kinematics, sensing, mapping, collision audit, metrics.
+class Mission {
+ public:
+  Mission(const LoadedConfig& config, const PluginHost& host, const RunOptions& options)
+      : config_(config), registry_(host.registry()), options_(options) {
+    log_sink_ = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_);
+    auto console = std::make_shared<spdlog::sinks::stderr_sink_mt>();
+    logger_ = std::make_shared<spdlog::logger>("surfscout",
+                                               spdlog::sinks_init_list{log_sink_, console});
+    logger_->set_pattern("[%H:%M:%S.%e] %v");
+  }
+
+  RunOutcome run() {
+    const auto wall_start = Clock::now();
+    setUp();
+    const ParamSet& run = config_.root.getSection("run");
+    const double max_time_s = run.getDouble("max_time_s");
+    const double stop_fraction = run.getDouble("stop_explored_fraction");
+    const double check_interval_s = run.getDouble("explored_check_interval_s");
+    const long long max_failures = run.getInt("max_consecutive_plan_failures");
+
+    capture();
+    if (run.getBool("initial_spin")) spin();
+    double next_check_s = 0;
+    long long failures = 0;
+    while (true) {
+      if (time_s_ >= next_check_s) {
+        measureExplored();
+        next_check_s = time_s_ + check_interval_s;
+        logProgress(stop_fraction, max_time_s);
+      }
+      if (explored_fraction_ >= stop_fraction) {
+        terminate("explored_fraction", "mapped " + percent(explored_fraction_) +
+                                           " of the true free space");
+        break;
+      }
+      if (time_s_ >= max_time_s) {
+        terminate("time_limit", "simulated time limit reached");
+        break;
+      }
+      PlanResult plan;
+      {
+        CpuTimer timer(cpu_s_, "planning");
+        plan = planner_->plan(q_);
+      }
+      ++plan_calls_;
+      if (plan.status == PlanStatus::kDone) {
+        measureExplored();
+        terminate("planner_done", plan.message);
+        break;
+      }
+      const bool moved = plan.status == PlanStatus::kPath && execute(plan.waypoints, max_time_s);
+      if (moved) {
+        failures = 0;
+        continue;
+      }
+      if (++failures >= max_failures) {
+        measureExplored();
+        terminate("planner_failed", "no executable motion in " + std::to_string(failures) +
+                                        " plans in a row; last: " + plan.message);
+        break;
+      }
+      logger_->info("plan {} gave no executable motion ({}): {}", plan_calls_,
+                    toString(plan.status), plan.message);
+      spin();  // look around: new measurements give the planner new options
+    }
+    if (options_.progress_bar) std::fputs("\n", stderr);
+    wall_time_s_ = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    logger_->info("finished: {} ({}); simulated {:.1f} s in {:.1f} s wall: ratio {:.2f}",
+                  terminated_by_, termination_message_, time_s_, wall_time_s_,
+                  wall_time_s_ > 0 ? time_s_ / wall_time_s_ : 0.0);
+    writeResults();
+    return RunOutcome{terminated_by_, explored_fraction_, collisions_};
+  }
+
+ private:
+  void setUp() {
+    const ParamSet& root = config_.root;
+    seed_ = static_cast<std::uint64_t>(root.getInt("seed"));
+    Rng rng(seed_);
+    {
+      CpuTimer timer(cpu_s_, "scene");
+      scene_ = buildScene(root.getSection("scene"));
+    }
+    logger_->info("scene {}: {} triangles ({} degenerate, {} duplicate removed), box [{} {} {}] - "
+                  "[{} {} {}]",
+                  scene_.name, scene_.mesh_W.triangles.size(), scene_.cleanup.degenerate_removed,
+                  scene_.cleanup.duplicate_removed, scene_.box_W.min.x(), scene_.box_W.min.y(),
+                  scene_.box_W.min.z(), scene_.box_W.max.x(), scene_.box_W.max.y(),
+                  scene_.box_W.max.z());
+    robot_ = loadRobot(root.getSection("robot"));
+    map_ = registry_.create<VolumetricMap>(root.getPlugin("map"));
+    map_->setup(scene_.box_W);
+    sensor_ = registry_.create<Sensor>(root.getPlugin("sensor"));
+    sensor_->setup(scene_, rng.derive("sensor"));
+    checker_ = registry_.create<CollisionChecker>(root.getPlugin("collision"));
+    checker_->setup(robot_, *map_);
+    {
+      CpuTimer timer(cpu_s_, "ground_truth");
+      free_gt_ = computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W,
+                                  map_->resolution());
+    }
+    logger_->info("ground truth: {:.1f} m^3 free and reachable, {:.1f} m^3 structure, {:.1f} m^3 "
+                  "enclosed (excluded)",
+                  free_gt_.free_volume_m3, free_gt_.structure_volume_m3,
+                  free_gt_.enclosed_volume_m3);
+    audit_ = std::make_unique<CollisionAudit>(scene_.mesh_W, robot_.collision);
+    if (audit_->collides(scene_.start)) {
+      throw SceneError("scene.start: the robot at the start pose intersects the structure");
+    }
+    PlannerContext context;
+    context.registry = &registry_;
+    context.map = map_.get();
+    context.checker = checker_.get();
+    context.sensor = sensor_->model();
+    context.sensor.T_B_C = robot_.T_B_C;
+    context.robot = robot_;
+    context.box_W = scene_.box_W;
+    context.rng = rng.derive("planner");
+    planner_ = registry_.create<Planner>(root.getPlugin("planner"));
+    planner_->setup(context);
+    q_ = scene_.start;
+    frame_period_s_ = 1.0 / sensor_->rateHz();
+    record();
+  }
+
+  void capture() {
+    const Transform T_W_C = q_.transform() * robot_.T_B_C;
+    DepthImage frame;
+    {
+      CpuTimer timer(cpu_s_, "sensor");
+      frame = sensor_->capture(T_W_C, time_s_);
+    }
+    {
+      CpuTimer timer(cpu_s_, "mapping");
+      map_->integrate(frame);
+    }
+    ++frames_;
+    since_frame_s_ = 0;
+  }
+
+  void record() {
+    std::ostringstream row;
+    row << std::fixed << std::setprecision(3) << time_s_ << "," << q_.p_W.x() << "," << q_.p_W.y()
+        << "," << q_.p_W.z() << "," << std::setprecision(4) << q_.yaw_rad << "\n";
+    trajectory_ += row.str();
+  }
+
+  /// Flies the 4D straight segment q_ -> target at the velocity limits, sensing
+  /// at the camera rate; stops early when the rest of it is no longer free.
+  /// Returns whether the robot moved at all.
+  bool moveTo(const Pose4& target, double max_time_s) {
+    const Pose4 start = q_;
+    const Vec3 delta = target.p_W - start.p_W;
+    const double dyaw = wrapAngle(target.yaw_rad - start.yaw_rad);
+    const double duration =
+        std::max(delta.norm() / robot_.max_speed_mps, std::abs(dyaw) / robot_.max_yaw_rate_radps);
+    if (duration <= 1e-9) return false;
+    if (!segmentFree(start, target)) {
+      ++rejected_segments_;
+      return false;
+    }
+    auto at = [&](double s) {
+      Pose4 q;
+      q.p_W = start.p_W + s * delta;
+      q.yaw_rad = wrapAngle(start.yaw_rad + s * dyaw);
+      return q;
+    };
+    double elapsed = 0;
+    while (elapsed < duration - 1e-9) {
+      const double step = std::min(frame_period_s_ - since_frame_s_, duration - elapsed);
+      const Pose4 from = q_;
+      elapsed += step;
+      since_frame_s_ += step;
+      q_ = at(elapsed / duration);
+      time_s_ += step;
+      path_length_m_ += (q_.p_W - from.p_W).norm();
+      if (audit_->segmentCollides(from, q_, 0.5 * map_->resolution())) ++collisions_;
+      if (since_frame_s_ >= frame_period_s_ - 1e-9) {
+        capture();
+        record();
+        if (elapsed < duration - 1e-9 && !segmentFree(q_, target)) {
+          ++aborted_segments_;
+          capture();
+          return true;
+        }
+      }
+      if (time_s_ >= max_time_s) return true;
+    }
+    capture();  // the camera fires at every stop
+    record();
+    return true;
+  }
+
+  bool segmentFree(const Pose4& a, const Pose4& b) {
+    CpuTimer timer(cpu_s_, "collision_checks");
+    return checker_->isSegmentFree(a, b, UnknownPolicy::kBlocked);
+  }
+
+  bool execute(const std::vector<Pose4>& waypoints, double max_time_s) {
+    bool moved = false;
+    for (const Pose4& wp : waypoints) {
+      if (!moveTo(wp, max_time_s)) break;
+      moved = true;
+      const bool reached = (q_.p_W - wp.p_W).norm() < 1e-6 &&
+                           std::abs(wrapAngle(q_.yaw_rad - wp.yaw_rad)) < 1e-6;
+      if (!reached || time_s_ >= max_time_s) break;
+    }
+    return moved;
+  }
+
+  void spin() {
+    for (int i = 1; i <= 4; ++i) {
+      Pose4 target = q_;
+      target.yaw_rad = wrapAngle(q_.yaw_rad + 0.5 * std::numbers::pi);
+      moveTo(target, std::numeric_limits<double>::infinity());
+    }
+  }
+
+  void measureExplored() {
+    CpuTimer timer(cpu_s_, "metrics");
+    const std::size_t mapped = countMappedFree(
+        free_gt_, [this](const Vec3& p_W) { return map_->state(p_W) == CellState::kFree; });
+    explored_fraction_ = free_gt_.free_count
+                             ? static_cast<double>(mapped) / static_cast<double>(free_gt_.free_count)
+                             : 1.0;
+  }
+
+  static std::string percent(double fraction) {
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(1) << 100.0 * fraction << " %";
+    return out.str();
+  }
+
+  void logProgress(double stop_fraction, double max_time_s) {
+    const double wall = std::chrono::duration<double>(Clock::now() - progress_start_).count();
+    // ETA from the pace of exploration so far, capped by the time limit.
+    double eta_sim = max_time_s - time_s_;
+    if (explored_fraction_ > 0 && time_s_ > 0) {
+      eta_sim = std::min(eta_sim, time_s_ * (stop_fraction - explored_fraction_) /
+                                      explored_fraction_);
+    }
+    const double eta_wall = time_s_ > 0 ? eta_sim * wall / time_s_ : 0;
+    if (options_.progress_bar) {
+      const int width = 30;
+      const int filled = static_cast<int>(width * std::min(1.0, explored_fraction_ / stop_fraction));
+      std::fprintf(stderr, "\r[%s%s] sim %s  explored %5.1f %%  path %6.1f m  ETA %s ",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   formatDuration(time_s_).c_str(), 100 * explored_fraction_, path_length_m_,
+                   formatDuration(std::max(0.0, eta_wall)).c_str());
+      std::fflush(stderr);
+      log_sink_->log(spdlog::details::log_msg(
+          "surfscout", spdlog::level::info,
+          fmt::format("sim {:.1f} s, explored {:.1f} %, path {:.1f} m", time_s_,
+                      100 * explored_fraction_, path_length_m_)));
+    } else {
+      logger_->info("sim {} explored {:.1f} % path {:.1f} m collisions {} ETA {} (wall)",
+                    formatDuration(time_s_), 100 * explored_fraction_, path_length_m_, collisions_,
+                    formatDuration(std::max(0.0, eta_wall)));
+    }
+  }
+
+  void terminate(std::string by, std::string message) {
+    terminated_by_ = std::move(by);
+    termination_message_ = std::move(message);
+  }
+
+  void writeResults() {
+    namespace fs = std::filesystem;
+    const fs::path dir = options_.out_dir;
+    fs::create_directories(dir);
+    json metrics;
+    metrics["completion_time_s"] = time_s_;
+    metrics["path_length_m"] = path_length_m_;
+    metrics["explored_free_fraction"] = explored_fraction_;
+    metrics["collisions"] = collisions_;
+    metrics["rejected_segments"] = rejected_segments_;
+    metrics["aborted_segments"] = aborted_segments_;
+    metrics["terminated_by"] = terminated_by_;
+    metrics["termination_message"] = termination_message_;
+    metrics["wall_time_s"] = wall_time_s_;
+    metrics["sim_to_wall_ratio"] = wall_time_s_ > 0 ? time_s_ / wall_time_s_ : 0.0;
+    metrics["frames"] = frames_;
+    metrics["planner_calls"] = plan_calls_;
+    json cpu = cpu_s_;
+    for (const auto& [module, seconds] : planner_->moduleCpuTimes()) cpu["planner." + module] = seconds;
+    metrics["cpu_time_s"] = cpu;
+    metrics["seed"] = seed_;
+    metrics["git_revision"] = gitRevision();
+    metrics["version"] = versionString();
+    metrics["scene"] = json{{"name", scene_.name},
+                            {"triangles", scene_.mesh_W.triangles.size()},
+                            {"degenerate_removed", scene_.cleanup.degenerate_removed},
+                            {"duplicate_removed", scene_.cleanup.duplicate_removed},
+                            {"box_min_m", {scene_.box_W.min.x(), scene_.box_W.min.y(), scene_.box_W.min.z()}},
+                            {"box_max_m", {scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z()}},
+                            {"true_free_volume_m3", free_gt_.free_volume_m3},
+                            {"structure_volume_m3", free_gt_.structure_volume_m3},
+                            {"enclosed_volume_m3", free_gt_.enclosed_volume_m3}};
+    metrics["planner"] = config_.root.getPlugin("planner").type;
+    writeFileAtomically(dir / "trajectory.csv", "t_s,x_m,y_m,z_m,yaw_rad\n" + trajectory_);
+    writeFileAtomically(dir / "config.resolved.yaml",
+                        "# resolved config: every key, defaults filled in\n"
+                        "# seed: " + std::to_string(seed_) + "\n# git_revision: " + gitRevision() +
+                            "\n" + toYaml(config_.root));
+    if (!options_.config_text.empty()) writeFileAtomically(dir / "config.yaml", options_.config_text);
+    if (config_.root.getSection("run").getBool("save_octomap")) {
+      const fs::path tmp = dir / ".octomap.bt.tmp";
+      map_->save(tmp);
+      fs::rename(tmp, dir / "octomap.bt");
+    }
+    writeFileAtomically(dir / "metrics.json", metrics.dump(2) + "\n");
+    logger_->info("results written to {}", fs::absolute(dir).string());
+    logger_->flush();
+    writeFileAtomically(dir / "log.txt", log_text_.str());
+  }
+
+  const LoadedConfig& config_;
+  const Registry& registry_;
+  const RunOptions& options_;
+  std::ostringstream log_text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> log_sink_;
+  std::shared_ptr<spdlog::logger> logger_;
+  Clock::time_point progress_start_ = Clock::now();
+
+  std::uint64_t seed_ = 0;
+  Scene scene_;
+  RobotModel robot_;
+  FreeSpaceGroundTruth free_gt_;
+  std::unique_ptr<CollisionAudit> audit_;
+  std::unique_ptr<VolumetricMap> map_;
+  std::unique_ptr<Sensor> sensor_;
+  std::unique_ptr<CollisionChecker> checker_;
+  std::unique_ptr<Planner> planner_;
+
+  Pose4 q_;
+  double time_s_ = 0;
+  double since_frame_s_ = 0;
+  double frame_period_s_ = 1;
+  double path_length_m_ = 0;
+  double explored_fraction_ = 0;
+  double wall_time_s_ = 0;
+  std::size_t collisions_ = 0;
+  std::size_t rejected_segments_ = 0;
+  std::size_t aborted_segments_ = 0;
+  std::size_t frames_ = 0;
+  std::size_t plan_calls_ = 0;
+  std::map<std::string, double> cpu_s_;
+  std::string trajectory_;
+  std::string terminated_by_;
+  std::string termination_message_;
+};
+
+}  // namespace
+
+ParamSpecs experimentSchema() {
+  ParamSpecs specs;
+  specs.integer("seed", 1, 0, 9007199254740992.0, "", "Seed of every random stream of the run")
+      .textList("plugin_paths", {},
+                "Extra plugin libraries or folders to load (relative to the config file)")
+      .section("scene", sceneParamSpecs(), "The structure, the box V and the start")
+      .section("robot", robotParamSpecs(), "Robot description and kinematic limits")
+      .section("run", runParamSpecs(), "Stop rule and run options")
+      .plugin("map", "volumetric_map", "octomap", "Volumetric map plugin")
+      .plugin("sensor", "sensor", "depth_camera", "Sensor plugin")
+      .plugin("collision", "collision_checker", "fcl", "Collision checker plugin")
+      .plugin("planner", "planner", "rh_nbv", "Planner plugin");
+  return specs;
+}
+
+RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
+                         const RunOptions& options) {
+  Mission mission(config, host, options);
+  return mission.run();
+}
+
+void writeFileAtomically(const std::filesystem::path& file, const std::string& text) {
+  const auto tmp = file.parent_path() / ("." + file.filename().string() + ".tmp");
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("write failed: " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+std::string gitRevision() { return SURFSCOUT_GIT_REVISION; }
+
+std::string versionString() {
+  return std::string(SURFSCOUT_VERSION) + " (" + SURFSCOUT_GIT_REVISION + ")";
+}
+
+}  // namespace surfscout

@@ -1,0 +1,1 @@
+surfscout_add_plugin(surfscout_rrt_sampler SOURCES rrt_sampler.cpp)

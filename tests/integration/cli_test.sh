@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# End-to-end checks of the surfscout command line. Usage: cli_test.sh CASE BIN SRC
+set -uo pipefail
+case_name=$1
+bin=$2
+src=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+case "$case_name" in
+  version)
+    out=$("$bin" --version) || fail "--version exited non-zero"
+    [[ "$out" =~ ^0\.[0-9]+\.[0-9]+\ \(.+\)$ ]] || fail "unexpected --version output: $out"
+    for cmd in plugins validate run; do
+      "$bin" "$cmd" --help > /dev/null || fail "$cmd --help"
+    done
+    ;;
+  plugins)
+    "$bin" plugins --json > "$work/p.json" || fail "plugins --json exited non-zero"
+    python3 - "$work/p.json" <<'PY' || exit 1
+import json, sys
+d = json.load(open(sys.argv[1]))
+want = {"planner": {"rh_nbv"}, "sampler": {"rrt"}, "volumetric_map": {"octomap"},
+        "sensor": {"depth_camera"}, "collision_checker": {"fcl"}}
+for interface, names in want.items():
+    have = {p["name"] for p in d["interfaces"][interface]}
+    missing = names - have
+    if missing: sys.exit(f"FAIL: {interface} lacks {missing}")
+    for p in d["interfaces"][interface]:
+        for param in p["parameters"]:
+            for key in ("name", "type", "unit", "doc", "rule"):
+                if key not in param: sys.exit(f"FAIL: {p['name']}.{param.get('name')} lacks {key}")
+if d["load_errors"]: sys.exit(f"FAIL: load errors {d['load_errors']}")
+PY
+    "$bin" plugins | grep -q "edge_length_m (double, m) = 1" || fail "text listing lacks rrt.edge_length_m"
+    ;;
+  validate_five_mistakes)
+    "$bin" validate "$src/tests/integration/configs/five_mistakes.yaml" > "$work/out" 2>&1
+    rc=$?
+    cat "$work/out"
+    [ $rc -eq 2 ] || fail "expected exit 2, got $rc"
+    grep -q "5 config errors" "$work/out" || fail "expected 5 errors"
+    f=five_mistakes.yaml
+    grep -q "$f:2:7: seed = -3: out of range" "$work/out" || fail "seed"
+    grep -q "$f:5:3: scene.scael: unknown key (did you mean 'scale'?)" "$work/out" || fail "scael"
+    grep -q "$f:8:11: planner.lambda = fast: expected a finite number" "$work/out" || fail "lambda"
+    grep -q "$f:10:11: planner.sampler.type = rtt: unknown sampler plugin; known: .*rrt" "$work/out" || fail "rtt"
+    grep -q "$f:12:27: run.stop_explored_fraction = 1.5: out of range" "$work/out" || fail "fraction"
+    ;;
+  validate_configs)
+    for c in "$src"/configs/*.yaml; do
+      "$bin" validate "$c" || fail "$c does not validate"
+    done
+    ;;
+  bad_set)
+    "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set planner.lambda=-1 > "$work/out" 2>&1
+    rc=$?
+    [ $rc -eq 2 ] || fail "expected exit 2, got $rc"
+    grep -q -- "--set planner.lambda=-1: planner.lambda = -1: out of range" "$work/out" || { cat "$work/out"; fail "message"; }
+    "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set planner.lambda > "$work/out" 2>&1
+    [ $? -eq 2 ] || fail "malformed --set must exit 2"
+    grep -q "expected key.path=value" "$work/out" || fail "malformed --set message"
+    ;;
+  bad_mesh)
+    "$bin" run "$src/configs/quick_rh_nbv.yaml" --set scene.mesh=/nonexistent/mesh.dae \
+      --set scene.box_min_m=[0,0,0] --set scene.box_max_m=[1,1,1] --set scene.start=[0.5,0.5,0.5,0] \
+      --out "$work/r" > "$work/out" 2>&1
+    rc=$?
+    cat "$work/out"
+    [ $rc -eq 2 ] || fail "expected exit 2, got $rc"
+    grep -q "/nonexistent/mesh.dae" "$work/out" || fail "message must name the file"
+    [ ! -e "$work/r/metrics.json" ] || fail "no results may be written for a bad mesh"
+    ;;
+  missing_config)
+    "$bin" validate "$work/nope.yaml" > "$work/out" 2>&1
+    [ $? -eq 2 ] || fail "expected exit 2"
+    grep -q "cannot open the config file" "$work/out" || fail "message"
+    ;;
+  *)
+    fail "unknown case $case_name"
+    ;;
+esac
+echo "PASS: $case_name"

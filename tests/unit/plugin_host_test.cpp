@@ -1,0 +1,142 @@
+// The plugin host's failure modes: each broken library is reported by path and
+// reason, and the others still load.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "surfscout/config.hpp"
+#include "surfscout/interfaces/sampler.hpp"
+#include "surfscout/plugin_host.hpp"
+
+namespace surfscout {
+namespace {
+
+using testing::HasSubstr;
+
+const std::string kDir = SURFSCOUT_TEST_PLUGIN_DIR;
+
+std::string lib(const std::string& name) { return kDir + "/lib" + name + ".so"; }
+
+const LoadError* errorFor(const PluginHost& host, const std::string& path) {
+  for (const auto& e : host.errors()) {
+    if (e.path.find(path) != std::string::npos) return &e;
+  }
+  return nullptr;
+}
+
+TEST(PluginHost, LoadsAGoodLibraryAndCreatesItsPlugin) {
+  PluginHost host;
+  ASSERT_TRUE(host.loadLibrary(lib("test_good")));
+  const PluginInfo* info = host.registry().find("sampler", "test_sampler");
+  ASSERT_NE(info, nullptr);
+  EXPECT_THAT(info->library, HasSubstr("libtest_good.so"));
+  auto sampler =
+      host.registry().create<Sampler>(defaultChoice(host.registry(), "sampler", "test_sampler"));
+  ASSERT_NE(sampler, nullptr);
+}
+
+TEST(PluginHost, UnknownPluginNameListsTheKnownOnes) {
+  PluginHost host;
+  ASSERT_TRUE(host.loadLibrary(lib("test_good")));
+  try {
+    host.registry().create<Sampler>(PluginChoice{"test_sampeler", nullptr});
+    FAIL() << "expected RegistryError";
+  } catch (const RegistryError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown sampler plugin 'test_sampeler'"));
+    EXPECT_THAT(e.what(), HasSubstr("known: test_sampler"));
+  }
+}
+
+TEST(PluginHost, UnknownNameOfAnInterfaceWithNoPlugins) {
+  PluginHost host;
+  EXPECT_THROW(defaultChoice(host.registry(), "planner", "sbe"), RegistryError);
+  try {
+    defaultChoice(host.registry(), "planner", "sbe");
+  } catch (const RegistryError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("(none loaded)"));
+  }
+}
+
+TEST(PluginHost, AbiMismatchIsReportedWithBothVersions) {
+  PluginHost host;
+  EXPECT_FALSE(host.loadLibrary(lib("test_abi_mismatch")));
+  ASSERT_EQ(host.errors().size(), 1u);
+  EXPECT_THAT(host.errors()[0].path, HasSubstr("libtest_abi_mismatch.so"));
+  EXPECT_THAT(host.errors()[0].reason, HasSubstr("ABI version 999"));
+  EXPECT_THAT(host.errors()[0].reason, HasSubstr("core's 1"));
+}
+
+TEST(PluginHost, MissingRegistrationSymbolIsReported) {
+  PluginHost host;
+  EXPECT_FALSE(host.loadLibrary(lib("test_missing_register")));
+  EXPECT_THAT(host.errors().at(0).reason, HasSubstr("missing symbol surfscout_register_plugins"));
+}
+
+TEST(PluginHost, ThrowingRegistrationKeepsNoneOfTheLibrarysPlugins) {
+  PluginHost host;
+  EXPECT_FALSE(host.loadLibrary(lib("test_throwing_register")));
+  EXPECT_THAT(host.errors().at(0).reason, HasSubstr("license server unreachable"));
+  EXPECT_EQ(host.registry().find("sampler", "half_registered"), nullptr);
+}
+
+TEST(PluginHost, MisspelledInterfaceIsRefused) {
+  PluginHost host;
+  EXPECT_FALSE(host.loadLibrary(lib("test_bad_interface")));
+  EXPECT_THAT(host.errors().at(0).reason, HasSubstr("unknown interface 'samplr'"));
+}
+
+TEST(PluginHost, BrokenFileIsReportedByDlopen) {
+  PluginHost host;
+  EXPECT_FALSE(host.loadLibrary(lib("not_a_library")));
+  EXPECT_THAT(host.errors().at(0).reason, HasSubstr("dlopen failed"));
+}
+
+TEST(PluginHost, MissingFileIsReported) {
+  PluginHost host;
+  EXPECT_FALSE(host.loadLibrary(kDir + "/libnothing_here.so"));
+  EXPECT_THAT(host.errors().at(0).reason, HasSubstr("dlopen failed"));
+}
+
+TEST(PluginHost, DuplicateNameAcrossLibrariesIsRefusedAndNamesTheFirst) {
+  PluginHost host;
+  ASSERT_TRUE(host.loadLibrary(lib("test_good")));
+  EXPECT_FALSE(host.loadLibrary(lib("test_duplicate_rrt")));
+  EXPECT_THAT(host.errors().at(0).reason, HasSubstr("duplicate sampler plugin 'test_sampler'"));
+  EXPECT_THAT(host.errors().at(0).reason, HasSubstr("libtest_good.so"));
+  EXPECT_THAT(host.registry().find("sampler", "test_sampler")->library,
+              HasSubstr("libtest_good.so"));
+}
+
+TEST(PluginHost, ADirectoryWithBrokenLibrariesStillLoadsTheGoodOnes) {
+  PluginHost host;
+  host.loadDirectory(kDir);
+  EXPECT_NE(host.registry().find("sampler", "test_sampler"), nullptr);
+  EXPECT_NE(errorFor(host, "libtest_abi_mismatch.so"), nullptr);
+  EXPECT_NE(errorFor(host, "libtest_missing_register.so"), nullptr);
+  EXPECT_NE(errorFor(host, "libtest_throwing_register.so"), nullptr);
+  EXPECT_NE(errorFor(host, "libnot_a_library.so"), nullptr);
+  // libtest_duplicate_rrt.so sorts before libtest_good.so, so the clash is the good one's.
+  EXPECT_NE(errorFor(host, "libtest_good.so"), nullptr);
+}
+
+TEST(PluginHost, MissingDirectoryIsReported) {
+  PluginHost host;
+  host.loadDirectory(kDir + "/no_such_folder");
+  ASSERT_EQ(host.errors().size(), 1u);
+  EXPECT_THAT(host.errors()[0].reason, HasSubstr("does not exist"));
+}
+
+TEST(PluginHost, LoadingTheSameLibraryTwiceIsHarmless) {
+  PluginHost host;
+  ASSERT_TRUE(host.loadLibrary(lib("test_good")));
+  ASSERT_TRUE(host.loadLibrary(kDir + "/../test_plugins/libtest_good.so"));
+  EXPECT_TRUE(host.errors().empty());
+  EXPECT_EQ(host.loadedLibraries().size(), 1u);
+}
+
+TEST(PluginHost, DefaultPluginDirSitsBesideTheCoreLibrary) {
+  EXPECT_EQ(std::filesystem::weakly_canonical(PluginHost::defaultPluginDir()),
+            std::filesystem::weakly_canonical(SURFSCOUT_PLUGIN_DIR));
+}
+
+}  // namespace
+}  // namespace surfscout
