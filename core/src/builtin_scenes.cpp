@@ -6,6 +6,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -17,9 +18,11 @@ namespace {
 using Vec2 = Eigen::Vector2d;
 constexpr double kPi = std::numbers::pi;
 
-// Collects a scene's triangles, every face outward. Faces on the ground plane
-// z = 0 facing down are dropped when finishing: no camera can see them, and
-// they would only lower the coverage a perfect explorer could reach.
+// Collects a scene's faces, every face outward. Parts built separately may
+// touch along a face: both then emit the same quad with opposite orientation,
+// and finishing drops the pair, which leaves the surface of the union. Faces on
+// the ground plane z = 0 facing down are dropped too: no camera can see them,
+// and they would only lower the coverage a perfect explorer could reach.
 class MeshBuilder {
  public:
   int vertex(const Vec3& p) {
@@ -28,15 +31,38 @@ class MeshBuilder {
   }
   void triangle(int a, int b, int c) { triangles_.emplace_back(a, b, c); }
   // Corners counter-clockwise seen from outside.
-  void quad(int a, int b, int c, int d) {
-    triangle(a, b, c);
-    triangle(a, c, d);
-  }
+  void quad(int a, int b, int c, int d) { quads_.push_back({a, b, c, d}); }
 
   TriangleMesh finish() && {
+    using Corner = std::array<float, 3>;
+    std::map<std::array<Corner, 4>, std::vector<std::size_t>> by_corners;
+    for (std::size_t i = 0; i < quads_.size(); ++i) {
+      std::array<Corner, 4> key;
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector3f& p = vertices_[quads_[i][k]];
+        key[k] = {p.x(), p.y(), p.z()};
+      }
+      std::sort(key.begin(), key.end());
+      by_corners[key].push_back(i);
+    }
+    std::vector<bool> inside(quads_.size(), false);
+    for (const auto& [corners, copies] : by_corners) {
+      if (copies.size() == 1) continue;
+      if (copies.size() != 2 || normal(quads_[copies[0]]).dot(normal(quads_[copies[1]])) >= 0) {
+        throw std::logic_error("builtin scene: a face is shared other than by two touching parts");
+      }
+      inside[copies[0]] = inside[copies[1]] = true;
+    }
+    std::vector<Eigen::Vector3i> triangles = std::move(triangles_);
+    for (std::size_t i = 0; i < quads_.size(); ++i) {
+      if (inside[i]) continue;
+      const auto& q = quads_[i];
+      triangles.emplace_back(q[0], q[1], q[2]);
+      triangles.emplace_back(q[0], q[2], q[3]);
+    }
     TriangleMesh mesh;
     mesh.vertices = std::move(vertices_);
-    for (const Eigen::Vector3i& t : triangles_) {
+    for (const Eigen::Vector3i& t : triangles) {
       const Eigen::Vector3f& a = mesh.vertices[t[0]];
       const Eigen::Vector3f& b = mesh.vertices[t[1]];
       const Eigen::Vector3f& c = mesh.vertices[t[2]];
@@ -48,8 +74,13 @@ class MeshBuilder {
   }
 
  private:
+  Eigen::Vector3f normal(const std::array<int, 4>& q) const {
+    return (vertices_[q[2]] - vertices_[q[0]]).cross(vertices_[q[3]] - vertices_[q[1]]);
+  }
+
   std::vector<Eigen::Vector3f> vertices_;
   std::vector<Eigen::Vector3i> triangles_;
+  std::vector<std::array<int, 4>> quads_;
 };
 
 Aabb box(const Vec3& min, const Vec3& max) { return Aabb{min, max}; }
@@ -58,9 +89,11 @@ Aabb box(const Vec3& min, const Vec3& max) { return Aabb{min, max}; }
 // faces cut space into a rectilinear grid whose cells are solid or empty; only
 // faces between a solid and an empty cell are emitted, so touching or
 // overlapping boxes leave no inner faces and every edge is shared.
+// `extra_planes` add cuts so that a face matches the seams of a touching part.
 void addRectilinearSolid(MeshBuilder& mesh, const std::vector<Aabb>& solids,
-                         const std::vector<Aabb>& holes) {
-  std::array<std::vector<double>, 3> planes;
+                         const std::vector<Aabb>& holes,
+                         const std::array<std::vector<double>, 3>& extra_planes = {}) {
+  std::array<std::vector<double>, 3> planes = extra_planes;
   for (const auto* boxes : {&solids, &holes}) {
     for (const Aabb& b : *boxes) {
       for (int axis = 0; axis < 3; ++axis) {
@@ -212,6 +245,11 @@ void addRevolved(MeshBuilder& mesh, const Vec2& center_xy,
 class Outline {
  public:
   void triangle(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const Vec2 ab = b - a;
+    const Vec2 ac = c - a;
+    if (ab.x() * ac.y() - ab.y() * ac.x() <= 0) {
+      throw std::logic_error("builtin scene: outline triangle not counter-clockwise");
+    }
     triangles_.push_back({point(a), point(b), point(c)});
   }
   void quad(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
@@ -270,66 +308,52 @@ void addExtrusion(MeshBuilder& mesh, const Outline& outline, const WallFrame& fr
   }
 }
 
-// One bay of a wall, u in [center - half_width, center + half_width] and v in
-// [0, top], pierced by a round-arched opening: straight jambs from the sill
-// to the springing line, then a semicircle. The solid around the arch is cut
-// by rays from the arch centre, with extra rays to the bay's top corners so
-// that every piece is convex.
+// One bay of a wall, u in [u_min, u_max] and v in [0, top], pierced at its
+// centre by a round-arched opening: straight jambs from the sill to the
+// springing line, then a semicircle. Each spandrel above the springing line
+// is a fan from its top corner, which sees its whole quarter of the arch, so
+// the bay's sides have corners only at 0, sill, springing and top.
 struct ArchBay {
-  double center_u = 0;
-  double half_width = 0;
+  double u_min = 0;
+  double u_max = 0;
   double sill_v = 0;
   double spring_v = 0;
   double radius = 0;
   double top_v = 0;
-  int segments = 16;
+  int segments = 16;  // along the semicircle; even
 };
 
 void addArchBay(Outline& outline, const ArchBay& bay) {
-  const double c = bay.center_u;
-  const double hw = bay.half_width;
+  // Sides exactly at u_min and u_max, where neighbouring parts meet them.
+  const double c = 0.5 * (bay.u_min + bay.u_max);
   const double r = bay.radius;
+  const double left = bay.u_min;
+  const double right = bay.u_max;
   const double q = bay.sill_v;
   const double s = bay.spring_v;
   const double t = bay.top_v;
   if (q > 0) {
-    outline.quad({c - hw, 0}, {c - r, 0}, {c - r, q}, {c - hw, q});
+    outline.quad({left, 0}, {c - r, 0}, {c - r, q}, {left, q});
     outline.quad({c - r, 0}, {c + r, 0}, {c + r, q}, {c - r, q});
-    outline.quad({c + r, 0}, {c + hw, 0}, {c + hw, q}, {c + r, q});
+    outline.quad({c + r, 0}, {right, 0}, {right, q}, {c + r, q});
   }
-  outline.quad({c - hw, q}, {c - r, q}, {c - r, s}, {c - hw, s});
-  outline.quad({c + r, q}, {c + hw, q}, {c + hw, s}, {c + r, s});
+  outline.quad({left, q}, {c - r, q}, {c - r, s}, {left, s});
+  outline.quad({c + r, q}, {right, q}, {right, s}, {c + r, s});
 
-  const double right_corner = std::atan2(t - s, hw);
-  const double left_corner = kPi - right_corner;
-  std::vector<double> angles = {right_corner, left_corner};
-  for (int k = 0; k <= bay.segments; ++k) angles.push_back(kPi * k / bay.segments);
-  std::sort(angles.begin(), angles.end());
-  angles.erase(std::unique(angles.begin(), angles.end(),
-                           [](double a, double b) { return std::abs(a - b) < 1e-9; }),
-               angles.end());
-  const auto inner = [&](double a) { return Vec2(c + r * std::cos(a), s + r * std::sin(a)); };
-  const auto outer = [&](double a) {
-    if (a <= right_corner) return Vec2(c + hw, s + hw * std::tan(a));
-    if (a >= left_corner) return Vec2(c - hw, s + hw * std::tan(kPi - a));
-    return Vec2(c + (t - s) * std::cos(a) / std::sin(a), t);
+  const int n = bay.segments;
+  const auto arc = [&](int k) {
+    const double angle = kPi * k / n;
+    return Vec2(c + r * std::cos(angle), s + r * std::sin(angle));
   };
-  for (std::size_t k = 0; k + 1 < angles.size(); ++k) {
-    outline.quad(inner(angles[k]), outer(angles[k]), outer(angles[k + 1]), inner(angles[k + 1]));
-  }
-}
-
-// A wall of `bays` equal arched bays starting at u0.
-Outline arcade(double u0, double length, int bays, const ArchBay& shape) {
-  Outline outline;
-  const double pitch = length / bays;
-  for (int k = 0; k < bays; ++k) {
-    ArchBay bay = shape;
-    bay.center_u = u0 + (k + 0.5) * pitch;
-    bay.half_width = 0.5 * pitch;
-    addArchBay(outline, bay);
-  }
-  return outline;
+  const Vec2 right_top(right, t);
+  const Vec2 left_top(left, t);
+  const Vec2 middle_top(c, t);
+  outline.triangle(right_top, arc(0), {right, s});
+  for (int k = 0; k < n / 2; ++k) outline.triangle(right_top, arc(k + 1), arc(k));
+  outline.triangle(right_top, middle_top, arc(n / 2));
+  outline.triangle(left_top, {left, s}, arc(n));
+  for (int k = n; k > n / 2; --k) outline.triangle(left_top, arc(k), arc(k - 1));
+  outline.triangle(left_top, arc(n / 2), middle_top);
 }
 
 BuiltinScene makeQuick() {
@@ -385,56 +409,81 @@ BuiltinScene makePlant() {
           Pose4{start, std::atan2(-start.y(), -start.x())}};
 }
 
+// Parts meet either along an edge or along whole matching faces (which the
+// builder removes), so that no surface is hidden inside the structure.
 BuiltinScene makeCathedral() {
   MeshBuilder mesh;
-  // Towers on either side of the west front (y = -19): set back at 13 m,
-  // spires to 21.5 m.
+  const WallFrame facing_west{Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ()};   // w = -y
+  const WallFrame along_nave{Vec3::Zero(), Vec3::UnitY(), Vec3::UnitZ()};    // w = +x
+  const WallFrame facing_east{Vec3::Zero(), -Vec3::UnitX(), Vec3::UnitZ()};  // w = +y
+  constexpr double kWallTop = 10.0;
+  constexpr double kSill = 3.0;
+  constexpr double kSpring = 6.5;
+  constexpr double kNaveStart = -15.0;  // the towers' back, where the side walls begin
+
+  // Towers flanking the nave's west end, set back at 13 m, spires to 21.5 m.
   for (const double side : {-1.0, 1.0}) {
-    const double x_in = side * 4.6;
-    const double x_out = side * 8.0;
-    const double x_min = std::min(x_in, x_out);
-    const double x_max = std::max(x_in, x_out);
-    const Vec3 apex(0.5 * (x_min + x_max), -17.3, 21.5);
-    addLoft(mesh, {square(x_min, -19, x_max, -15.6, 0),
-                   square(x_min, -19, x_max, -15.6, 13),
-                   square(x_min + 0.3, -18.7, x_max - 0.3, -15.9, 13),
-                   square(x_min + 0.3, -18.7, x_max - 0.3, -15.9, 17),
+    const double x_min = side < 0 ? -8.0 : 4.6;
+    const double x_max = side < 0 ? -4.6 : 8.0;
+    const Vec3 apex(0.5 * (x_min + x_max), -16.7, 21.5);
+    addLoft(mesh, {square(x_min, -18.4, x_max, kNaveStart, 0),
+                   square(x_min, -18.4, x_max, kNaveStart, 13),
+                   square(x_min + 0.3, -18.1, x_max - 0.3, -15.3, 13),
+                   square(x_min + 0.3, -18.1, x_max - 0.3, -15.3, 17),
                    {apex}});
   }
-  // West front between the towers with an arched door.
-  const WallFrame facing_west{Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ()};  // w = -y
+  // West front, standing 0.6 m proud of the towers, with an arched door.
   Outline front;
-  addArchBay(front, ArchBay{0, 4.6, 0, 3.0, 1.6, 10, 24});
+  addArchBay(front, ArchBay{-4.6, 4.6, 0, 3.0, 1.6, kWallTop, 24});
   addExtrusion(mesh, front, facing_west, 18.4, 19.0);
-  // Nave side walls, eight bays of arched windows each.
-  const WallFrame along_nave{Vec3::Zero(), Vec3::UnitY(), Vec3::UnitZ()};  // w = +x
-  const Outline side_wall = arcade(-15.6, 34.0, 8, ArchBay{0, 0, 2.0, 6.0, 1.2, 10, 16});
-  addExtrusion(mesh, side_wall, along_nave, -4.6, -4.0);
-  addExtrusion(mesh, side_wall, along_nave, 4.0, 4.6);
-  // East end wall with a high arched window.
-  const WallFrame facing_east{Vec3::Zero(), -Vec3::UnitX(), Vec3::UnitZ()};  // w = +y
-  Outline east;
-  addArchBay(east, ArchBay{0, 4.6, 3.0, 6.5, 1.5, 10, 16});
-  addExtrusion(mesh, east, facing_east, 18.4, 19.0);
-  // Gable roof over the whole nave.
-  Outline gable;
-  gable.triangle({-4.6, 10}, {4.6, 10}, {0, 14});
-  addExtrusion(mesh, gable, facing_west, -19.0, 19.0);
-  // Stepped buttresses against every pier between two windows.
-  for (int pier = 1; pier < 8; ++pier) {
-    const double y = -15.6 + pier * 34.0 / 8;
-    for (const double side : {-1.0, 1.0}) {
-      const auto x = [side](double a, double b) {
-        return std::pair{std::min(side * a, side * b), std::max(side * a, side * b)};
-      };
-      const auto [lower_min, lower_max] = x(4.6, 6.0);
-      const auto [upper_min, upper_max] = x(4.6, 5.3);
+
+  // Nave side walls from the towers (y = -15) to the east end (y = 19): eight
+  // window bays, buttressed piers between them, a plain end pier.
+  constexpr double kEastEnd = 19.0;
+  constexpr double kPier = 0.7;
+  constexpr double kEndPier = 0.6;
+  constexpr int kBays = 8;
+  const double bay_length = (kEastEnd - kEndPier - kNaveStart - (kBays - 1) * kPier) / kBays;
+  double east_y = 0;  // where the end piers and the east wall begin
+  for (const double side : {-1.0, 1.0}) {
+    const double inner = side * 4.0;
+    const double outer = side * 4.6;
+    const double w0 = std::min(inner, outer);
+    const double w1 = std::max(inner, outer);
+    const auto across = [side](double a, double b) {
+      return std::pair{std::min(side * a, side * b), std::max(side * a, side * b)};
+    };
+    double y = kNaveStart;
+    for (int bay = 0; bay < kBays; ++bay) {
+      Outline window;
+      addArchBay(window, ArchBay{y, y + bay_length, kSill, kSpring, 1.2, kWallTop, 16});
+      addExtrusion(mesh, window, along_nave, w0, w1);
+      y += bay_length;
+      if (bay + 1 == kBays) break;
+      // Stepped buttress, its steps at the window's sill and springing so the
+      // pier's faces match the neighbouring bays' seams.
+      const auto [lower_min, lower_max] = across(4.6, 6.0);
+      const auto [upper_min, upper_max] = across(4.6, 5.3);
       addRectilinearSolid(mesh,
-                          {box({lower_min, y - 0.35, 0}, {lower_max, y + 0.35, 4}),
-                           box({upper_min, y - 0.35, 4}, {upper_max, y + 0.35, 7.5})},
+                          {box({w0, y, 0}, {w1, y + kPier, kWallTop}),
+                           box({lower_min, y, 0}, {lower_max, y + kPier, kSill}),
+                           box({upper_min, y, kSill}, {upper_max, y + kPier, kSpring})},
                           {});
+      y += kPier;
     }
+    east_y = y;
+    addRectilinearSolid(mesh, {box({w0, y, 0}, {w1, kEastEnd, kWallTop})}, {},
+                        {std::vector<double>{}, std::vector<double>{}, {kSill, kSpring}});
   }
+  // East wall between the end piers, with a high arched window.
+  Outline east;
+  addArchBay(east, ArchBay{-4.0, 4.0, kSill, kSpring, 1.5, kWallTop, 16});
+  addExtrusion(mesh, east, facing_east, east_y, kEastEnd);
+  // Gable roof resting between the walls' tops.
+  Outline gable;
+  gable.triangle({-4.0, kWallTop}, {4.0, kWallTop}, {0, 13.5});
+  addExtrusion(mesh, gable, facing_west, -east_y, 18.4);
+
   const Vec3 start(-9.5, -21.5, 1.5);
   return {std::move(mesh).finish(), box({-11, -23, 0}, {11, 23, 25}),
           Pose4{start, std::atan2(-start.y(), -start.x())}};

@@ -36,13 +36,15 @@ ParamSpecs runParamSpecs() {
   specs.real("max_time_s", 7200, 1, 1e7, "s", "Simulated-time limit of the run")
       .real("stop_explored_fraction", 0.9, 0.01, 1.0, "",
             "Stop once this fraction of the true free space is mapped free")
-      .real("explored_check_interval_s", 10, 0.1, 1e5, "s",
+      .real("explored_check_interval_s", 20, 0.1, 1e5, "s",
             "Simulated time between two measurements of the explored fraction")
       .boolean("initial_spin", true,
                "Turn a full circle in place before planning, so the first plan sees around")
       .integer("max_consecutive_plan_failures", 10, 1, 1000, "",
                "Give up after this many plans in a row that yield no executable motion")
-      .boolean("save_octomap", true, "Write the final map as octomap.bt");
+      .boolean("save_octomap", true, "Write the final map as octomap.bt")
+      .real("start_free_radius_m", 0.8, 0.0, 10.0, "m",
+            "Half-size of the cube around the start known free before sensing (the robot is there)");
   return specs;
 }
 
@@ -174,6 +176,7 @@ class Mission {
                   "enclosed (excluded)",
                   free_gt_.free_volume_m3, free_gt_.structure_volume_m3,
                   free_gt_.enclosed_volume_m3);
+    markStartFree(root.getSection("run").getDouble("start_free_radius_m"));
     audit_ = std::make_unique<CollisionAudit>(scene_.mesh_W, robot_.collision);
     if (audit_->collides(scene_.start)) {
       throw SceneError("scene.start: the robot at the start pose intersects the structure");
@@ -192,6 +195,30 @@ class Mission {
     q_ = scene_.start;
     frame_period_s_ = 1.0 / sensor_->rateHz();
     record();
+  }
+
+  /// The robot occupies its start, so the space around it is free; the camera
+  /// never sees it (min range, vertical field of view). Declared free in the
+  /// map after checking the ground truth agrees.
+  void markStartFree(double radius_m) {
+    const Aabb cube{scene_.start.p_W - Vec3::Constant(radius_m),
+                    scene_.start.p_W + Vec3::Constant(radius_m)};
+    // Map cells whose centre is in the cube reach half a cell beyond it.
+    const double half = 0.5 * map_->resolution();
+    const Aabb reach = Aabb{cube.min - Vec3::Constant(half), cube.max + Vec3::Constant(half)}
+                           .intersection(scene_.box_W);
+    for (double x = reach.min.x(); x <= reach.max.x(); x += half) {
+      for (double y = reach.min.y(); y <= reach.max.y(); y += half) {
+        for (double z = reach.min.z(); z <= reach.max.z(); z += half) {
+          if (!free_gt_.isFree(Vec3(x, y, z))) {
+            throw SceneError("scene.start: the structure lies within run.start_free_radius_m = " +
+                             std::to_string(radius_m) +
+                             " m of the start; move the start or lower the radius");
+          }
+        }
+      }
+    }
+    map_->markFree(cube);
   }
 
   void capture() {

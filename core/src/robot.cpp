@@ -119,10 +119,14 @@ std::map<std::string, int> countCollisionElements(const std::string& text) {
 
 bool positiveFinite(double x) { return std::isfinite(x) && x > 0; }
 
-std::string formatVector(double x, double y, double z) {
+std::string format(double x) {
   std::ostringstream out;
-  out << x << " " << y << " " << z;
+  out << x;
   return out.str();
+}
+
+std::string formatVector(double x, double y, double z) {
+  return format(x) + " " + format(y) + " " + format(z);
 }
 
 CollisionShape toShape(const std::filesystem::path& urdf, const std::string& link,
@@ -147,8 +151,8 @@ CollisionShape toShape(const std::filesystem::path& urdf, const std::string& lin
     case urdf::Geometry::CYLINDER: {
       const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision.geometry);
       if (!positiveFinite(cylinder.radius) || !positiveFinite(cylinder.length)) {
-        fail(urdf, where + ": cylinder radius " + std::to_string(cylinder.radius) + " and length " +
-                       std::to_string(cylinder.length) + " must be positive finite lengths");
+        fail(urdf, where + ": cylinder radius " + format(cylinder.radius) + " and length " +
+                       format(cylinder.length) + " must be positive finite lengths");
       }
       shape.kind = CollisionShape::Kind::kCylinder;
       shape.radius_m = cylinder.radius;
@@ -158,7 +162,7 @@ CollisionShape toShape(const std::filesystem::path& urdf, const std::string& lin
     case urdf::Geometry::SPHERE: {
       const auto& sphere = static_cast<const urdf::Sphere&>(*collision.geometry);
       if (!positiveFinite(sphere.radius)) {
-        fail(urdf, where + ": sphere radius " + std::to_string(sphere.radius) +
+        fail(urdf, where + ": sphere radius " + format(sphere.radius) +
                        " must be a positive finite length");
       }
       shape.kind = CollisionShape::Kind::kSphere;

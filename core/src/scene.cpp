@@ -68,16 +68,14 @@ RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where
   // the data is kept as written and `up_axis` says how to read it. The
   // <unit meter="..."> scale is applied by assimp's COLLADA loader.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                           aiProcess_PreTransformVertices);
+  // Non-finite coordinates are checked before post-processing: vertex joining
+  // compares positions and silently merges a NaN vertex into another one.
+  const aiScene* scene = importer.ReadFile(file.string(), 0);
   if (scene == nullptr) {
     throw SceneError(where + ": cannot read the mesh: " + importer.GetErrorString());
   }
-  RawMesh raw;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& mesh = *scene->mMeshes[m];
-    const int base = static_cast<int>(raw.vertices.size());
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D& p = mesh.mVertices[v];
       const Vec3 vertex(p.x, p.y, p.z);
@@ -85,7 +83,19 @@ RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where
         throw SceneError(where + ": vertex " + std::to_string(v) + " of mesh " + std::to_string(m) +
                          " is not finite " + formatPoint(vertex));
       }
-      raw.vertices.push_back(vertex);
+    }
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_PreTransformVertices);
+  if (scene == nullptr) {
+    throw SceneError(where + ": cannot process the mesh: " + importer.GetErrorString());
+  }
+  RawMesh raw;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene->mMeshes[m];
+    const int base = static_cast<int>(raw.vertices.size());
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      raw.vertices.emplace_back(mesh.mVertices[v].x, mesh.mVertices[v].y, mesh.mVertices[v].z);
     }
     // Point and line primitives carry no surface.
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
@@ -212,9 +222,9 @@ const std::vector<double>& listParam(const ParamSet& params, const std::string& 
 ParamSpecs sceneParamSpecs() {
   ParamSpecs specs;
   specs
-      .text("mesh", "builtin:quick", {},
+      .path("mesh", "builtin:quick",
             "\"builtin:NAME\" (cathedral, plant, quick) or a mesh file (COLLADA, OBJ, STL, PLY, "
-            "AC3D) in metres after `scale`; relative paths are taken from the working directory")
+            "AC3D); COLLADA <unit> is honoured, other formats are read as metres")
       .real("scale", 1.0, 1e-6, 1000.0, "",
             "factor applied to the mesh data (after any COLLADA <unit>), before yaw_rad and "
             "position_m")

@@ -40,11 +40,16 @@ struct KeyRange {
   std::array<int, 3> hi{-1, -1, -1};
 
   bool empty() const { return hi[0] < lo[0] || hi[1] < lo[1] || hi[2] < lo[2]; }
-  bool contains(const OcTreeKey& key) const {
-    for (int a = 0; a < 3; ++a) {
-      if (key[a] < lo[a] || key[a] > hi[a]) return false;
-    }
-    return true;
+  bool contains(const OcTreeKey& key) const { return contains(key[0], key[1], key[2]); }
+  bool contains(int x, int y, int z) const {
+    return x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1] && z >= lo[2] && z <= hi[2];
+  }
+  std::size_t count(int a) const { return static_cast<std::size_t>(hi[a] - lo[a] + 1); }
+  /// Row-major index (x fastest) of a key inside the range.
+  std::size_t index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z - lo[2]) * count(1) + static_cast<std::size_t>(y - lo[1])) *
+               count(0) +
+           static_cast<std::size_t>(x - lo[0]);
   }
   OcTreeKey minKey() const { return OcTreeKey(lo[0], lo[1], lo[2]); }
   OcTreeKey maxKey() const { return OcTreeKey(hi[0], hi[1], hi[2]); }
@@ -65,9 +70,39 @@ KeyRange centreKeyRange(const octomap::OcTree& tree, const Aabb& box) {
   return range;
 }
 
-bool keyLess(const OcTreeKey& a, const OcTreeKey& b) {
-  return std::tie(a[0], a[1], a[2]) < std::tie(b[0], b[1], b[2]);
-}
+/// States of every finest cell of a non-empty key range, filled in one pass over
+/// the octree's leaves (a pruned leaf fills its whole block).
+class DenseStates {
+ public:
+  DenseStates(const octomap::OcTree& tree, const KeyRange& range)
+      : range_(range),
+        states_(range.count(0) * range.count(1) * range.count(2), CellState::kUnknown) {
+    const int depth = static_cast<int>(tree.getTreeDepth());
+    for (auto it = tree.begin_leafs_bbx(range.minKey(), range.maxKey()), end = tree.end_leafs_bbx();
+         it != end; ++it) {
+      const CellState state = tree.isNodeOccupied(*it) ? CellState::kOccupied : CellState::kFree;
+      const OcTreeKey base = it.getIndexKey();
+      const int size = 1 << (depth - static_cast<int>(it.getDepth()));
+      std::array<int, 3> lo{}, hi{};
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::max<int>(base[a], range.lo[a]);
+        hi[a] = std::min<int>(base[a] + size - 1, range.hi[a]);
+      }
+      for (int z = lo[2]; z <= hi[2]; ++z) {
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+          for (int x = lo[0]; x <= hi[0]; ++x) states_[range.index(x, y, z)] = state;
+        }
+      }
+    }
+  }
+
+  std::size_t size() const { return states_.size(); }
+  CellState at(int x, int y, int z) const { return states_[range_.index(x, y, z)]; }
+
+ private:
+  KeyRange range_;
+  std::vector<CellState> states_;
+};
 
 ParamSpecs octomapSpecs() {
   ParamSpecs specs;
@@ -152,8 +187,13 @@ class OctomapMap final : public VolumetricMap {
           std::to_string(frame.depth_m.size()) + " depths for a " +
           std::to_string(intrinsics.width) + "x" + std::to_string(intrinsics.height) + " image");
     }
-    octomap::Pointcloud returns_W;
-    octomap::Pointcloud misses_W;
+    // Member buffers: a 640x480 frame is megabytes of points, and reusing their
+    // capacity avoids fresh pages (and page faults) every frame.
+    octomap::Pointcloud& returns_W = returns_W_;
+    octomap::Pointcloud& misses_W = misses_W_;
+    returns_W.clear();
+    misses_W.clear();
+    returns_W.reserve(frame.depth_m.size());
     for (int v = 0; v < intrinsics.height; ++v) {
       for (int u = 0; u < intrinsics.width; ++u) {
         const float depth = frame.at(u, v);
@@ -182,15 +222,31 @@ class OctomapMap final : public VolumetricMap {
         if (occupied_keys.count(key) == 0) free_keys.insert(key);
       }
     }
-    constexpr bool kLazyEval = true;  // inner nodes are refreshed once below
+    // Not lazy: updating inner nodes and pruning along each update's path costs
+    // O(depth), while lazy updates need updateInnerOccupancy() and prune(), two
+    // passes over the whole tree every frame (2.5x slower in a 50x32x12 m box).
+    constexpr bool kLazyEval = false;
     for (const OcTreeKey& key : free_keys) {
       if (box_keys_.contains(key)) tree_.updateNode(key, false, kLazyEval);
     }
     for (const OcTreeKey& key : occupied_keys) {
       if (box_keys_.contains(key)) tree_.updateNode(key, true, kLazyEval);
     }
-    tree_.updateInnerOccupancy();
-    tree_.prune();
+  }
+
+  void markFree(const Aabb& region_W) override {
+    lifecycle_.requireSetUp("markFree");
+    const KeyRange region = regionKeys(region_W);
+    if (region.empty()) return;
+    // Clamped free, as if observed free many times: no single return undoes it by chance.
+    const float free_log_odds = tree_.getClampingThresMinLog();
+    for (int z = region.lo[2]; z <= region.hi[2]; ++z) {
+      for (int y = region.lo[1]; y <= region.hi[1]; ++y) {
+        for (int x = region.lo[0]; x <= region.hi[0]; ++x) {
+          tree_.setNodeValue(OcTreeKey(x, y, z), free_log_odds, /*lazy_eval=*/false);
+        }
+      }
+    }
   }
 
   CellState state(const Vec3& p_W) const override {
@@ -205,36 +261,14 @@ class OctomapMap final : public VolumetricMap {
     lifecycle_.requireSetUp("cells");
     const KeyRange region = regionKeys(region_W);
     if (region.empty()) return {};
-    std::array<std::size_t, 3> n{};
-    for (int a = 0; a < 3; ++a) n[a] = static_cast<std::size_t>(region.hi[a] - region.lo[a] + 1);
-    const auto index = [&](int x, int y, int z) {
-      return (static_cast<std::size_t>(z - region.lo[2]) * n[1] +
-              static_cast<std::size_t>(y - region.lo[1])) *
-                 n[0] +
-             static_cast<std::size_t>(x - region.lo[0]);
-    };
-    // Dense fill from the (possibly pruned) leaves: one pass over the tree
-    // instead of one root-to-leaf search per cell.
-    std::vector<CellState> states(n[0] * n[1] * n[2], CellState::kUnknown);
-    for (auto it = tree_.begin_leafs_bbx(region.minKey(), region.maxKey()),
-              end = tree_.end_leafs_bbx();
-         it != end; ++it) {
-      const CellState leaf_state =
-          tree_.isNodeOccupied(*it) ? CellState::kOccupied : CellState::kFree;
-      const KeyRange span = clippedSpan(it, region);
-      for (int z = span.lo[2]; z <= span.hi[2]; ++z) {
-        for (int y = span.lo[1]; y <= span.hi[1]; ++y) {
-          for (int x = span.lo[0]; x <= span.hi[0]; ++x) states[index(x, y, z)] = leaf_state;
-        }
-      }
-    }
+    const DenseStates states(tree_, region);
     std::vector<MapCell> result;
     result.reserve(states.size());
     const double size_m = tree_.getResolution();
     for (int z = region.lo[2]; z <= region.hi[2]; ++z) {
       for (int y = region.lo[1]; y <= region.hi[1]; ++y) {
         for (int x = region.lo[0]; x <= region.hi[0]; ++x) {
-          result.push_back(MapCell{centre(OcTreeKey(x, y, z)), size_m, states[index(x, y, z)]});
+          result.push_back(MapCell{centre(OcTreeKey(x, y, z)), size_m, states.at(x, y, z)});
         }
       }
     }
@@ -245,38 +279,34 @@ class OctomapMap final : public VolumetricMap {
     lifecycle_.requireSetUp("frontierClusters");
     const KeyRange region = regionKeys(region_W);
     if (region.empty()) return {};
-    KeySet frontier;
-    for (auto it = tree_.begin_leafs_bbx(region.minKey(), region.maxKey()),
-              end = tree_.end_leafs_bbx();
-         it != end; ++it) {
-      if (tree_.isNodeOccupied(*it)) continue;
-      const KeyRange leaf = leafSpan(it);
-      const KeyRange span = clippedSpan(it, region);
-      if (span.empty()) continue;
-      // The neighbours of a free leaf's interior cells lie in the same leaf, so
-      // only cells on its faces can touch unknown space: a pruned leaf is
-      // expanded to finest keys on its faces only.
-      for (int a = 0; a < 3; ++a) {
-        const int b = (a + 1) % 3;
-        const int c = (a + 2) % 3;
-        for (const int side : {-1, 1}) {
-          const int face = side < 0 ? leaf.lo[a] : leaf.hi[a];
-          if (face < span.lo[a] || face > span.hi[a]) continue;
-          for (int ib = span.lo[b]; ib <= span.hi[b]; ++ib) {
-            for (int ic = span.lo[c]; ic <= span.hi[c]; ++ic) {
-              OcTreeKey cell;
-              cell[a] = static_cast<octomap::key_type>(face);
-              cell[b] = static_cast<octomap::key_type>(ib);
-              cell[c] = static_cast<octomap::key_type>(ic);
-              OcTreeKey next = cell;
-              next[a] = static_cast<octomap::key_type>(face + side);
-              if (box_keys_.contains(next) && tree_.search(next) == nullptr) frontier.insert(cell);
-            }
-          }
+    // Dense states of the region plus the one-cell margin its border cells'
+    // neighbours lie in, clipped to the box (outside it, unknown never makes a
+    // frontier). One pass over the leaves fills it, and each neighbour test is
+    // then an array look-up instead of a root-to-leaf search (5x faster on a
+    // well-explored 50x32x12 m box than searching the faces of every leaf).
+    KeyRange grown = region;
+    for (int a = 0; a < 3; ++a) {
+      grown.lo[a] = std::max(region.lo[a] - 1, box_keys_.lo[a]);
+      grown.hi[a] = std::min(region.hi[a] + 1, box_keys_.hi[a]);
+    }
+    const DenseStates states(tree_, grown);
+    constexpr std::array<std::array<int, 3>, 6> kFaces{
+        {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}}};
+    std::vector<OcTreeKey> frontier;
+    for (int z = region.lo[2]; z <= region.hi[2]; ++z) {
+      for (int y = region.lo[1]; y <= region.hi[1]; ++y) {
+        for (int x = region.lo[0]; x <= region.hi[0]; ++x) {
+          if (states.at(x, y, z) != CellState::kFree) continue;
+          const bool touches_unknown =
+              std::any_of(kFaces.begin(), kFaces.end(), [&](const auto& d) {
+                const int nx = x + d[0], ny = y + d[1], nz = z + d[2];
+                return grown.contains(nx, ny, nz) && states.at(nx, ny, nz) == CellState::kUnknown;
+              });
+          if (touches_unknown) frontier.emplace_back(x, y, z);
         }
       }
     }
-    return cluster(frontier);
+    return cluster(frontier, region);
   }
 
   double visibleUnknownVolume(const Pose4& q, const SensorModel& sensor,
@@ -358,26 +388,6 @@ class OctomapMap final : public VolumetricMap {
     return centreKeyRange(tree_, region_W.intersection(box_W_));
   }
 
-  KeyRange leafSpan(const octomap::OcTree::leaf_bbx_iterator& it) const {
-    const OcTreeKey base = it.getIndexKey();
-    const int size = 1 << (tree_.getTreeDepth() - it.getDepth());
-    KeyRange span;
-    for (int a = 0; a < 3; ++a) {
-      span.lo[a] = base[a];
-      span.hi[a] = base[a] + size - 1;
-    }
-    return span;
-  }
-
-  KeyRange clippedSpan(const octomap::OcTree::leaf_bbx_iterator& it, const KeyRange& region) const {
-    KeyRange span = leafSpan(it);
-    for (int a = 0; a < 3; ++a) {
-      span.lo[a] = std::max(span.lo[a], region.lo[a]);
-      span.hi[a] = std::min(span.hi[a], region.hi[a]);
-    }
-    return span;
-  }
-
   Vec3 centre(const OcTreeKey& key) const {
     return Vec3(tree_.keyToCoord(key[0]), tree_.keyToCoord(key[1]), tree_.keyToCoord(key[2]));
   }
@@ -388,30 +398,35 @@ class OctomapMap final : public VolumetricMap {
     return tree_.isNodeOccupied(node) ? CellState::kOccupied : CellState::kFree;
   }
 
-  /// 26-connected components of `frontier`, seeded in key order so the result is
-  /// deterministic. center_W is the cluster cell nearest the cells' mean: the mean
-  /// of a curved cluster (an L round a corner, a shell round a frustum) can fall
-  /// into occupied or unknown space, a cluster cell is known free by definition.
-  std::vector<FrontierCluster> cluster(const KeySet& frontier) const {
-    std::vector<OcTreeKey> seeds(frontier.begin(), frontier.end());
-    std::sort(seeds.begin(), seeds.end(), keyLess);
-    KeySet visited;
+  /// 26-connected components of `frontier` (cells of `region`, in index order),
+  /// seeded in that order so the result is deterministic. center_W is the
+  /// cluster cell nearest the cells' mean: the mean of a curved cluster (an L
+  /// round a corner, a shell round a frustum) can fall into occupied or unknown
+  /// space, a cluster cell is known free by definition.
+  std::vector<FrontierCluster> cluster(const std::vector<OcTreeKey>& frontier,
+                                       const KeyRange& region) const {
+    enum class Mark : unsigned char { kNone, kFrontier, kVisited };
+    std::vector<Mark> marks(region.count(0) * region.count(1) * region.count(2), Mark::kNone);
+    for (const OcTreeKey& key : frontier)
+      marks[region.index(key[0], key[1], key[2])] = Mark::kFrontier;
     std::vector<FrontierCluster> clusters;
     std::vector<OcTreeKey> members;
-    for (const OcTreeKey& seed : seeds) {
-      if (!visited.insert(seed).second) continue;
+    for (const OcTreeKey& seed : frontier) {
+      Mark& seed_mark = marks[region.index(seed[0], seed[1], seed[2])];
+      if (seed_mark == Mark::kVisited) continue;
+      seed_mark = Mark::kVisited;
       members.assign(1, seed);
       for (std::size_t next = 0; next < members.size(); ++next) {
         const OcTreeKey key = members[next];
         for (int dz = -1; dz <= 1; ++dz) {
           for (int dy = -1; dy <= 1; ++dy) {
             for (int dx = -1; dx <= 1; ++dx) {
-              const OcTreeKey neighbour(static_cast<octomap::key_type>(key[0] + dx),
-                                        static_cast<octomap::key_type>(key[1] + dy),
-                                        static_cast<octomap::key_type>(key[2] + dz));
-              if (frontier.count(neighbour) > 0 && visited.insert(neighbour).second) {
-                members.push_back(neighbour);
-              }
+              const int x = key[0] + dx, y = key[1] + dy, z = key[2] + dz;
+              if (!region.contains(x, y, z)) continue;
+              Mark& mark = marks[region.index(x, y, z)];
+              if (mark != Mark::kFrontier) continue;
+              mark = Mark::kVisited;
+              members.emplace_back(x, y, z);
             }
           }
         }
@@ -442,6 +457,8 @@ class OctomapMap final : public VolumetricMap {
   std::size_t frontier_min_cluster_size_;
   Aabb box_W_;
   KeyRange box_keys_;
+  octomap::Pointcloud returns_W_;  // scratch of integrate()
+  octomap::Pointcloud misses_W_;   // scratch of integrate()
 };
 
 }  // namespace

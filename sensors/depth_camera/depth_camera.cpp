@@ -1,6 +1,5 @@
 #include "depth_camera.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -88,13 +87,26 @@ DepthCamera::DepthCamera(const ParamSet& params)
   intrinsics_.cx = 0.5 * (intrinsics_.width - 1);
   intrinsics_.cy = 0.5 * (intrinsics_.height - 1);
 
-  rays_C_.reserve(static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height);
-  for (int v = 0; v < intrinsics_.height; ++v) {
-    for (int u = 0; u < intrinsics_.width; ++u) {
-      rays_C_.emplace_back(static_cast<float>((u - intrinsics_.cx) / intrinsics_.fx),
-                           static_cast<float>((v - intrinsics_.cy) / intrinsics_.fy));
+  // Precomputed once: per frame only the rotation into W is left to do.
+  const int width = intrinsics_.width;
+  const int height = intrinsics_.height;
+  tiles_per_row_ = static_cast<std::size_t>((width + kTileSize - 1) / kTileSize);
+  const std::size_t tile_rows = static_cast<std::size_t>((height + kTileSize - 1) / kTileSize);
+  tiles_.resize(tiles_per_row_ * tile_rows);
+  for (std::size_t tile = 0; tile < tiles_.size(); ++tile) {
+    TileRays& rays = tiles_[tile];
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+      const int u = static_cast<int>(tile % tiles_per_row_) * kTileSize + lane % kTileSize;
+      const int v = static_cast<int>(tile / tiles_per_row_) * kTileSize + lane / kTileSize;
+      const bool inside = u < width && v < height;
+      rays.x[lane] = inside ? static_cast<float>((u - intrinsics_.cx) / intrinsics_.fx) : 0.0f;
+      rays.y[lane] = inside ? static_cast<float>((v - intrinsics_.cy) / intrinsics_.fy) : 0.0f;
+      rays.valid[lane] = inside ? -1 : 0;
+      rays.pixel[lane] = inside ? v * width + u : 0;
     }
   }
+  two_threads_ =
+      width * height >= kMinPixelsForTwoThreads && std::thread::hardware_concurrency() >= 2;
 }
 
 void DepthCamera::setup(const Scene& scene, const Rng& rng) {
@@ -166,76 +178,68 @@ DepthImage DepthCamera::capture(const Transform& T_W_C, double stamp_s) {
   image.max_range_m = max_range_m_;
   image.T_W_C = T_W_C;
   image.stamp_s = stamp_s;
-  image.depth_m.assign(rays_C_.size(), DepthImage::kNoReturn);
+  image.depth_m.resize(static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height);
 
   const Eigen::Matrix3f R_W_C = T_W_C.rotation().cast<float>();
   const Eigen::Vector3f p_W_C = T_W_C.translation().cast<float>();
-  const int tile_rows = (intrinsics_.height + kTileSize - 1) / kTileSize;
-  const int pixels = intrinsics_.width * intrinsics_.height;
-  if (pixels < kMinPixelsForTwoThreads || std::thread::hardware_concurrency() < 2) {
-    traceTileRows(0, tile_rows, R_W_C, p_W_C, image.depth_m);
+  if (!two_threads_) {
+    traceTiles(0, tiles_.size(), R_W_C, p_W_C, image.depth_m);
   } else {
-    // Each thread writes a disjoint block of rows of the same vector.
-    const int split = tile_rows / 2;
-    std::jthread worker([&] { traceTileRows(split, tile_rows, R_W_C, p_W_C, image.depth_m); });
-    traceTileRows(0, split, R_W_C, p_W_C, image.depth_m);
+    // Each thread writes the pixels of its own tile rows of the same vector.
+    const std::size_t split = tiles_.size() / tiles_per_row_ / 2 * tiles_per_row_;
+    std::jthread worker([&] { traceTiles(split, tiles_.size(), R_W_C, p_W_C, image.depth_m); });
+    traceTiles(0, split, R_W_C, p_W_C, image.depth_m);
   }
   if (noise_on_) addNoise(image.depth_m);
   return image;
 }
 
-void DepthCamera::traceTileRows(int tile_row_begin, int tile_row_end, const Eigen::Matrix3f& R_W_C,
-                                const Eigen::Vector3f& p_W_C, std::vector<float>& depth_m) const {
-  const int width = intrinsics_.width;
-  const int height = intrinsics_.height;
+void DepthCamera::traceTiles(std::size_t tile_begin, std::size_t tile_end,
+                             const Eigen::Matrix3f& R_W_C, const Eigen::Vector3f& p_W_C,
+                             std::vector<float>& depth_m) const {
   const auto min_range = static_cast<float>(min_range_m_);
   const auto max_range = static_cast<float>(max_range_m_);
 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) int valid[kPacketSize];
+  // Embree only writes tfar and the hit, so the other fields are set once.
   RTCRayHit16 packet;
+  for (int lane = 0; lane < kPacketSize; ++lane) {
+    packet.ray.org_x[lane] = p_W_C.x();
+    packet.ray.org_y[lane] = p_W_C.y();
+    packet.ray.org_z[lane] = p_W_C.z();
+    // tnear is 0, not min_range_m: a surface nearer than the minimum range
+    // must hide what lies behind it.
+    packet.ray.tnear[lane] = 0.0f;
+    packet.ray.time[lane] = 0.0f;
+    // Debian's Embree is built with ray masks: a zero mask hits nothing.
+    packet.ray.mask[lane] = 0xFFFFFFFFu;
+    packet.ray.id[lane] = static_cast<unsigned>(lane);
+    packet.ray.flags[lane] = 0;
+    packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+  }
 
-  for (int tile_v = tile_row_begin; tile_v < tile_row_end; ++tile_v) {
-    for (int tile_u = 0; tile_u * kTileSize < width; ++tile_u) {
-      for (int lane = 0; lane < kPacketSize; ++lane) {
-        const int u = tile_u * kTileSize + lane % kTileSize;
-        const int v = tile_v * kTileSize + lane / kTileSize;
-        const bool inside = u < width && v < height;
-        valid[lane] = inside ? -1 : 0;
-        // The direction keeps z = 1 in C, so the hit distance t is the depth
-        // z itself and tfar = max_range_m bounds z, not the Euclidean range.
-        // tnear is 0, not min_range_m: a surface nearer than the minimum range
-        // must hide what lies behind it.
-        const Eigen::Vector2f ray_C =
-            inside ? rays_C_[static_cast<std::size_t>(v) * width + u] : Eigen::Vector2f(0.0f, 0.0f);
-        const Eigen::Vector3f dir_W = R_W_C * Eigen::Vector3f(ray_C.x(), ray_C.y(), 1.0f);
-        packet.ray.org_x[lane] = p_W_C.x();
-        packet.ray.org_y[lane] = p_W_C.y();
-        packet.ray.org_z[lane] = p_W_C.z();
-        packet.ray.dir_x[lane] = dir_W.x();
-        packet.ray.dir_y[lane] = dir_W.y();
-        packet.ray.dir_z[lane] = dir_W.z();
-        packet.ray.tnear[lane] = 0.0f;
-        packet.ray.tfar[lane] = max_range;
-        packet.ray.time[lane] = 0.0f;
-        // Debian's Embree is built with ray masks: a zero mask hits nothing.
-        packet.ray.mask[lane] = 0xFFFFFFFFu;
-        packet.ray.id[lane] = static_cast<unsigned>(lane);
-        packet.ray.flags[lane] = 0;
-        packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
-      }
-      rtcIntersect16(valid, scene_.get(), &context, &packet);
-      for (int lane = 0; lane < kPacketSize; ++lane) {
-        if (valid[lane] == 0 || packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) continue;
-        const float z = packet.ray.tfar[lane];
-        if (z < min_range) continue;
-        const int u = tile_u * kTileSize + lane % kTileSize;
-        const int v = tile_v * kTileSize + lane / kTileSize;
-        depth_m[static_cast<std::size_t>(v) * width + u] = z;
-      }
+  for (std::size_t tile = tile_begin; tile < tile_end; ++tile) {
+    const TileRays& rays = tiles_[tile];
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+      // The direction keeps z = 1 in C, so the hit distance t is the depth z
+      // itself and tfar = max_range_m bounds z, not the Euclidean range.
+      packet.ray.dir_x[lane] =
+          R_W_C(0, 0) * rays.x[lane] + R_W_C(0, 1) * rays.y[lane] + R_W_C(0, 2);
+      packet.ray.dir_y[lane] =
+          R_W_C(1, 0) * rays.x[lane] + R_W_C(1, 1) * rays.y[lane] + R_W_C(1, 2);
+      packet.ray.dir_z[lane] =
+          R_W_C(2, 0) * rays.x[lane] + R_W_C(2, 1) * rays.y[lane] + R_W_C(2, 2);
+      packet.ray.tfar[lane] = max_range;
+      packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(rays.valid, scene_.get(), &context, &packet);
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+      if (rays.valid[lane] == 0) continue;
+      const float z = packet.ray.tfar[lane];
+      const bool hit = packet.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID && z >= min_range;
+      depth_m[static_cast<std::size_t>(rays.pixel[lane])] = hit ? z : DepthImage::kNoReturn;
     }
   }
 }

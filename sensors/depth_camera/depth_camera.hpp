@@ -56,9 +56,17 @@ class DepthCamera final : public Sensor {
     void operator()(RTCScene scene) const { rtcReleaseScene(scene); }
   };
 
-  /// Traces the 4x4-pixel tiles of tile rows [tile_row_begin, tile_row_end).
-  void traceTileRows(int tile_row_begin, int tile_row_end, const Eigen::Matrix3f& R_W_C,
-                     const Eigen::Vector3f& p_W_C, std::vector<float>& depth_m) const;
+  /// The rays of one 4x4-pixel tile in C, laid out for one 16-ray Embree packet.
+  struct alignas(64) TileRays {
+    float x[16];  // ray at z = 1; lanes outside the image hold 0
+    float y[16];
+    int valid[16];  // -1 for pixels inside the image, 0 for lanes past its edge
+    int pixel[16];  // index into DepthImage::depth_m
+  };
+
+  /// Traces tiles [tile_begin, tile_end) of tiles_.
+  void traceTiles(std::size_t tile_begin, std::size_t tile_end, const Eigen::Matrix3f& R_W_C,
+                  const Eigen::Vector3f& p_W_C, std::vector<float>& depth_m) const;
   void addNoise(std::vector<float>& depth_m);
 
   CameraIntrinsics intrinsics_;
@@ -69,7 +77,9 @@ class DepthCamera final : public Sensor {
   double rate_hz_;
   bool noise_on_;
   double noise_stddev_at_1m_m_;
-  std::vector<Eigen::Vector2f> rays_C_;  // (x, y) of each pixel's ray at z = 1, row-major
+  std::vector<TileRays> tiles_;  // row-major over the tiles
+  std::size_t tiles_per_row_;
+  bool two_threads_;  // large enough an image, and a second core to trace it on
   Lifecycle lifecycle_;
   std::optional<Rng> noise_rng_;  // set in setup(); Rng has no empty state
   // Declared device first so the scene is released before the device.

@@ -77,6 +77,32 @@ PY
     [ $? -eq 2 ] || fail "expected exit 2"
     grep -q "cannot open the config file" "$work/out" || fail "message"
     ;;
+  run_quick)
+    # The whole loop on the quick scene: reaches the stop rule without collisions,
+    # writes every result file, and the same seed flies the same trajectory.
+    for r in a b; do
+      "$bin" run "$src/configs/quick_rh_nbv.yaml" --seed 4 --out "$work/$r" --no-progress \
+        > "$work/$r.log" 2>&1 || { cat "$work/$r.log"; fail "run $r exited non-zero"; }
+    done
+    for f in metrics.json trajectory.csv config.resolved.yaml config.yaml octomap.bt log.txt; do
+      [ -s "$work/a/$f" ] || fail "missing $f"
+    done
+    cmp "$work/a/trajectory.csv" "$work/b/trajectory.csv" || fail "same seed, different trajectory"
+    python3 - "$work/a/metrics.json" <<'PY' || exit 1
+import json, sys
+m = json.load(open(sys.argv[1]))
+for key in ("completion_time_s", "path_length_m", "explored_free_fraction", "collisions",
+            "terminated_by", "wall_time_s", "cpu_time_s", "seed", "git_revision"):
+    if key not in m: sys.exit(f"FAIL: metrics.json lacks {key}")
+if m["collisions"] != 0: sys.exit(f"FAIL: {m['collisions']} audited collisions")
+if m["terminated_by"] != "explored_fraction": sys.exit(f"FAIL: terminated by {m['terminated_by']}: {m['termination_message']}")
+if m["explored_free_fraction"] < 0.9: sys.exit("FAIL: explored fraction below 0.9")
+if m["seed"] != 4: sys.exit("FAIL: seed not recorded")
+print(f"quick: {m['completion_time_s']:.0f} s simulated, {m['path_length_m']:.1f} m, "
+      f"{100*m['explored_free_fraction']:.1f} % explored, wall {m['wall_time_s']:.1f} s")
+PY
+    grep -q "^seed: 4" "$work/a/config.resolved.yaml" || fail "resolved config lacks the seed"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

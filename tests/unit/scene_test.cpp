@@ -187,11 +187,46 @@ TEST_P(BuiltinSceneTest, PartsAreClosedAndFaceOutward) {
     const Vec3 c = mesh.vertices[t[2]].cast<double>();
     volume[find(t[0])] += a.dot(b.cross(c)) / 6.0;
   }
-  EXPECT_GT(volume.size(), 1u);
+  ASSERT_FALSE(volume.empty());
   for (const auto& [root, part_volume] : volume) {
     EXPECT_GT(part_volume, 0.0) << "part of vertex " << root << " at "
                                 << mesh.vertices[root].transpose();
   }
+}
+
+// Parts touch only along edges or along whole faces, which the builder
+// removes: a point just in front of any face is outside every solid, so the
+// whole surface can be observed. Inside-ness by ray parity (rays go up, so the
+// missing ground faces never matter).
+TEST_P(BuiltinSceneTest, NoFaceIsHiddenInsideTheStructure) {
+  const TriangleMesh mesh = buildScene(builtin(GetParam())).mesh_W;
+  const Vec3 up = Vec3(0.0123, 0.0371, 1.0).normalized();
+  const auto inside = [&](const Vec3& origin) {
+    int crossings = 0;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const Vec3 a = mesh.vertices[t[0]].cast<double>();
+      const Vec3 e1 = mesh.vertices[t[1]].cast<double>() - a;
+      const Vec3 e2 = mesh.vertices[t[2]].cast<double>() - a;
+      const Vec3 p = up.cross(e2);
+      const double det = e1.dot(p);
+      if (std::abs(det) < 1e-12) continue;
+      const Vec3 s = origin - a;
+      const double u = s.dot(p) / det;
+      const Vec3 q = s.cross(e1);
+      const double v = up.dot(q) / det;
+      if (u >= 0 && v >= 0 && u + v <= 1 && e2.dot(q) / det > 0) ++crossings;
+    }
+    return crossings % 2 == 1;
+  };
+  std::size_t hidden = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Vec3 a = mesh.vertices[t[0]].cast<double>();
+    const Vec3 b = mesh.vertices[t[1]].cast<double>();
+    const Vec3 c = mesh.vertices[t[2]].cast<double>();
+    const Vec3 in_front = (a + b + c) / 3.0 + 1e-3 * (b - a).cross(c - a).normalized();
+    if (inside(in_front)) ++hidden;
+  }
+  EXPECT_EQ(hidden, 0u);
 }
 
 TEST_P(BuiltinSceneTest, StartHasRoomAndFreeSpaceIsReachable) {
@@ -342,7 +377,7 @@ TEST(SceneErrors, NameTheFileAndTheRule) {
               AllOf(HasSubstr("cube.obj"), HasSubstr("no triangle of the mesh")));
   EXPECT_THAT(sceneError(with(fileScene(cube), {{"start", std::vector<double>{-6, 0, 1, 0}}})),
               AllOf(HasSubstr("scene.start = [-6, 0, 1, 0]"), HasSubstr("outside the box")));
-  EXPECT_THAT(sceneError(with(fileScene(cube), {{"start", std::vector<double>{0.5, 0.5, 0.5, 0}}})),
+  EXPECT_THAT(sceneError(with(fileScene(cube), {{"start", std::vector<double>{0.5, 0.5, 0.3, 0}}})),
               AllOf(HasSubstr("cube.obj"), HasSubstr("inside the structure")));
   EXPECT_THAT(sceneError(with(fileScene(cube), {{"start", std::vector<double>{1.2, 0.5, 0.5, 0}}})),
               HasSubstr("closer than 0.5 m to it (clearance 0.2"));

@@ -78,7 +78,7 @@ void GridMap::integrate(const DepthImage& frame) {
   const Vec3 origin_W = frame.T_W_C.translation();
   for (int v = 0; v < frame.intrinsics.height; ++v) {
     for (int u = 0; u < frame.intrinsics.width; ++u) {
-      const Vec3 ray_C = frame.rayAtUnitDepth(u + 0.5, v + 0.5);
+      const Vec3 ray_C = frame.rayAtUnitDepth(u, v);
       const float depth = frame.at(u, v);
       if (depth == DepthImage::kNoReturn) {
         clearRay(origin_W, frame.T_W_C * (ray_C.normalized() * frame.max_range_m));

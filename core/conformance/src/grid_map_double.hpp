@@ -24,6 +24,7 @@ class GridMap : public VolumetricMap {
   void setup(const Aabb& box_W) override;
   double resolution() const override { return resolution_m_; }
   void integrate(const DepthImage& frame) override;
+  void markFree(const Aabb& region_W) override { fill(region_W, CellState::kFree); }
   CellState state(const Vec3& p_W) const override;
   std::vector<MapCell> cells(const Aabb& region_W) const override;
   /// Frontier cells: free cells with an unknown face neighbour inside the box

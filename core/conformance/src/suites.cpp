@@ -10,9 +10,11 @@ bool registerSuite(const Registry& registry, const PluginInfo& info) {
   static const std::map<std::string, Registrar> kSuites = {
       {"sensor", &registerSensorSuite},
       {"volumetric_map", &registerVolumetricMapSuite},
+      {"surface_model", &registerSurfaceModelSuite},
       {"collision_checker", &registerCollisionCheckerSuite},
       {"sampler", &registerSamplerSuite},
       {"planner", &registerPlannerSuite},
+      {"tour_solver", &registerTourSolverSuite},
   };
   auto it = kSuites.find(info.interface);
   if (it == kSuites.end()) return false;

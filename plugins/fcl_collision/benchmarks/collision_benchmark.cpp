@@ -1,8 +1,9 @@
 // Cost of the `fcl` collision checker through the plugin interface, on a
 // GridMap (0.3 m cells, 30 x 30 x 12 m) holding pillars and patches of unknown
 // space, with the bundled Firefly's shape (cylinder r 0.35 m, 0.2 m, margin 0.1 m).
-// Reports microseconds per isFree and per 1 m isSegmentFree, and the fraction
-// of queries that came out free (blocked ones stop early).
+// The time column is microseconds per isFree and per 1 m isSegmentFree;
+// free_fraction is the share of queries that came out free (blocked ones stop
+// early).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -79,9 +80,6 @@ void BM_IsFree(benchmark::State& state) {
     free += answer;
     benchmark::DoNotOptimize(answer);
   }
-  state.counters["us_per_call"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["free_fraction"] = static_cast<double>(free) / state.iterations();
   state.SetLabel(unknown == UnknownPolicy::kBlocked ? "unknown blocked" : "unknown free");
 }
@@ -96,9 +94,6 @@ void BM_IsSegmentFree1m(benchmark::State& state) {
     free += answer;
     benchmark::DoNotOptimize(answer);
   }
-  state.counters["us_per_call"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["free_fraction"] = static_cast<double>(free) / state.iterations();
   state.SetLabel(unknown == UnknownPolicy::kBlocked ? "unknown blocked" : "unknown free");
 }

@@ -8,7 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -104,11 +104,21 @@ std::unique_ptr<Sensor> makeCamera(long long width, long long height) {
 
 void cameraCapture(benchmark::State& state) {
   auto camera = makeCamera(state.range(0), state.range(1));
+  // Outside the timed loop: the share of rays that hit, to read the rate by.
+  std::size_t returns = 0, rays = 0;
+  for (const Transform& T_W_C : bench().views_W_C) {
+    const auto image = camera->capture(T_W_C, 0.0);
+    rays += image.depth_m.size();
+    returns += static_cast<std::size_t>(
+        std::count_if(image.depth_m.begin(), image.depth_m.end(),
+                      [](float z) { return z != surfscout::DepthImage::kNoReturn; }));
+  }
   std::size_t view = 0;
   for (auto _ : state) {
     const auto image = camera->capture(bench().views_W_C[view++ % bench().views_W_C.size()], 0.0);
     benchmark::DoNotOptimize(image.depth_m.data());
   }
+  state.counters["return_fraction"] = static_cast<double>(returns) / static_cast<double>(rays);
   state.counters["rays_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations() * state.range(0) * state.range(1)),
                          benchmark::Counter::kIsRate);
@@ -246,8 +256,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      if (run.counters.count("rays_per_s") != 0) {
-        rays_per_s_[run.benchmark_name()] = run.counters.at("rays_per_s").value;
+      // With --benchmark_repetitions the mean, reported after the repetitions, wins.
+      const bool usable = run.run_type == Run::RT_Iteration || run.aggregate_name == "mean";
+      if (usable && run.counters.count("rays_per_s") != 0) {
+        rays_per_s_[run.run_name.str()] = run.counters.at("rays_per_s").value;
       }
     }
   }

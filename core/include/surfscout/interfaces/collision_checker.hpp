@@ -25,8 +25,9 @@ class CollisionChecker {
   virtual void setup(const RobotModel& robot, const VolumetricMap& map) = 0;
   /// False also outside the map's box.
   virtual bool isFree(const Pose4& q, UnknownPolicy unknown) const = 0;
-  /// The straight segment a->b (positions interpolated linearly) at a spacing
-  /// fine enough that no cell can be skipped.
+  /// The straight segment a->b (positions interpolated linearly, yaw turning
+  /// the shorter way round, as the run loop flies it) at a spacing fine enough
+  /// that no cell can be skipped.
   virtual bool isSegmentFree(const Pose4& a, const Pose4& b, UnknownPolicy unknown) const = 0;
 };
 

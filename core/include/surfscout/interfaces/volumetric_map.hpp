@@ -40,6 +40,11 @@ class VolumetricMap {
   /// Inserts one depth frame: rays clear free space up to their return (or up
   /// to the max range for no-return pixels) and mark the return occupied.
   virtual void integrate(const DepthImage& frame) = 0;
+  /// Declares every cell whose centre lies in region_W (clipped to the box) free
+  /// without sensing it. The run loop does this once for the robot's own volume
+  /// at the start: the robot is there, so that space is free, but the camera
+  /// (min range, limited vertical field of view) never sees it.
+  virtual void markFree(const Aabb& region_W) = 0;
   virtual CellState state(const Vec3& p_W) const = 0;
   /// Every finest-resolution cell whose centre lies in `region_W` (clipped to the box).
   virtual std::vector<MapCell> cells(const Aabb& region_W) const = 0;

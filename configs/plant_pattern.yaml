@@ -1,0 +1,11 @@
+# The fixed survey (pattern) on the built-in `plant` scene (several structures, 50 x 32 x 12 m box),
+# mirroring the paper's Scenario 2.
+seed: 1
+scene:
+  mesh: builtin:plant
+run:
+  max_time_s: 7200
+planner:
+  type: pattern
+  sampler:
+    type: rrt

@@ -1,0 +1,1 @@
+surfscout_add_plugin(surfscout_pattern SOURCES pattern_planner.cpp)
