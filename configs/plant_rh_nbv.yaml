@@ -4,7 +4,7 @@ seed: 1
 scene:
   mesh: builtin:plant
 run:
-  max_time_s: 7200
+  max_time_s: 14400
 planner:
   type: rh_nbv
   sampler:

@@ -1,5 +1,6 @@
 # One folder per plugin library.
 add_subdirectory(rrt_sampler)
+add_subdirectory(ompl_sampler)
 add_subdirectory(rh_nbv)
 add_subdirectory(octomap_map)
 add_subdirectory(fcl_collision)
@@ -7,3 +8,4 @@ add_subdirectory(pattern)
 add_subdirectory(tsdf)
 add_subdirectory(two_opt)
 add_subdirectory(gtsp_two_opt)
+add_subdirectory(poisson_analyzer)

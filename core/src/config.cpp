@@ -168,8 +168,8 @@ class Validator {
     return rule + "; known keys: " + (known.empty() ? "(none)" : known);
   }
 
-  bool checkRange(const YAML::Node& node, const ParamSpec& spec, const std::string& path,
-                  double x, const std::string& text) {
+  bool checkRange(const YAML::Node& node, const ParamSpec& spec, const std::string& path, double x,
+                  const std::string& text) {
     if ((spec.min && x < *spec.min) || (spec.max && x > *spec.max)) {
       report(node, path, text, "out of range: " + spec.rule());
       return false;
@@ -311,8 +311,8 @@ class Validator {
         known += (known.empty() ? "" : ", ") + name;
       }
       report(type_node, joinPath(path, "type"), type,
-             "unknown " + spec.plugin_interface + " plugin; known: " +
-                 (known.empty() ? "(none loaded)" : known));
+             "unknown " + spec.plugin_interface +
+                 " plugin; known: " + (known.empty() ? "(none loaded)" : known));
       return std::nullopt;
     }
     auto params = std::make_shared<ParamSet>(validateMap(node, info->params, path, true));
@@ -361,10 +361,9 @@ std::optional<Diagnostic> applyOverride(YAML::Node& root, const Override& o,
   return std::nullopt;
 }
 
-LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file,
-                      const std::string& source, const std::filesystem::path& base_dir,
-                      const std::vector<Override>& overrides, const ParamSpecs& schema,
-                      PluginHost& host) {
+LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file, const std::string& source,
+                      const std::filesystem::path& base_dir, const std::vector<Override>& overrides,
+                      const ParamSpecs& schema, PluginHost& host) {
   std::vector<Diagnostic> early;
   if (!root || root.IsNull()) root.reset(YAML::Node(YAML::NodeType::Map));
   if (!root.IsMap()) {

@@ -15,12 +15,16 @@
 #include <sstream>
 
 #include "surfscout/collision_audit.hpp"
-#include "surfscout/ground_truth.hpp"
 #include "surfscout/git_revision.hpp"
+#include "surfscout/ground_truth.hpp"
 #include "surfscout/interfaces/collision_checker.hpp"
 #include "surfscout/interfaces/planner.hpp"
 #include "surfscout/interfaces/sensor.hpp"
+#include "surfscout/evaluation.hpp"
+#include "surfscout/interfaces/surface_analyzer.hpp"
+#include "surfscout/interfaces/surface_model.hpp"
 #include "surfscout/interfaces/volumetric_map.hpp"
+#include "surfscout/ply.hpp"
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/robot.hpp"
 #include "surfscout/scene.hpp"
@@ -43,8 +47,16 @@ ParamSpecs runParamSpecs() {
       .integer("max_consecutive_plan_failures", 10, 1, 1000, "",
                "Give up after this many plans in a row that yield no executable motion")
       .boolean("save_octomap", true, "Write the final map as octomap.bt")
+      .real("coverage_threshold_m", 0.05, 0.001, 10.0, "m",
+            "A ground-truth surface point is observed within this distance of a reconstructed one")
+      .real("ground_truth_spacing_m", 0.01, 0.002, 1.0, "m",
+            "Spacing of the ground-truth surface samples (well below coverage_threshold_m)")
+      .real("coverage_curve_interval_s", 300, 1, 1e6, "s",
+            "Simulated time between two points of the coverage curve")
+      .boolean("analyze_at_end", true,
+               "Run the surface analyzer over the box at the end and write low_confidence.ply")
       .real("start_free_radius_m", 0.8, 0.0, 10.0, "m",
-            "Half-size of the cube around the start known free before sensing (the robot is there)");
+          "Half-size of the cube around the start known free before sensing (the robot is there)");
   return specs;
 }
 
@@ -77,8 +89,8 @@ class Mission {
       : config_(config), registry_(host.registry()), options_(options) {
     log_sink_ = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_);
     auto console = std::make_shared<spdlog::sinks::stderr_sink_mt>();
-    logger_ = std::make_shared<spdlog::logger>("surfscout",
-                                               spdlog::sinks_init_list{log_sink_, console});
+    logger_ =
+        std::make_shared<spdlog::logger>("surfscout", spdlog::sinks_init_list{log_sink_, console});
     logger_->set_pattern("[%H:%M:%S.%e] %v");
   }
 
@@ -93,23 +105,30 @@ class Mission {
 
     capture();
     if (run.getBool("initial_spin")) spin();
+    const double curve_interval_s = run.getDouble("coverage_curve_interval_s");
     double next_check_s = 0;
+    double next_curve_s = curve_interval_s;
     long long failures = 0;
     while (true) {
+      if (time_s_ >= next_curve_s) {
+        addCoveragePoint();
+        next_curve_s = time_s_ + curve_interval_s;
+      }
       if (time_s_ >= next_check_s) {
         measureExplored();
         next_check_s = time_s_ + check_interval_s;
         logProgress(stop_fraction, max_time_s);
       }
       if (explored_fraction_ >= stop_fraction) {
-        terminate("explored_fraction", "mapped " + percent(explored_fraction_) +
-                                           " of the true free space");
+        terminate("explored_fraction",
+                  "mapped " + percent(explored_fraction_) + " of the true free space");
         break;
       }
       if (time_s_ >= max_time_s) {
         terminate("time_limit", "simulated time limit reached");
         break;
       }
+      if (!poseFree(q_)) escape();
       PlanResult plan;
       {
         CpuTimer timer(cpu_s_, "planning");
@@ -137,6 +156,7 @@ class Mission {
       spin();  // look around: new measurements give the planner new options
     }
     if (options_.progress_bar) std::fputs("\n", stderr);
+    addCoveragePoint();  // the final figures, also the curve's last point
     wall_time_s_ = std::chrono::duration<double>(Clock::now() - wall_start).count();
     logger_->info("finished: {} ({}); simulated {:.1f} s in {:.1f} s wall: ratio {:.2f}",
                   terminated_by_, termination_message_, time_s_, wall_time_s_,
@@ -154,29 +174,42 @@ class Mission {
       CpuTimer timer(cpu_s_, "scene");
       scene_ = buildScene(root.getSection("scene"));
     }
-    logger_->info("scene {}: {} triangles ({} degenerate, {} duplicate removed), box [{} {} {}] - "
-                  "[{} {} {}]",
-                  scene_.name, scene_.mesh_W.triangles.size(), scene_.cleanup.degenerate_removed,
-                  scene_.cleanup.duplicate_removed, scene_.box_W.min.x(), scene_.box_W.min.y(),
-                  scene_.box_W.min.z(), scene_.box_W.max.x(), scene_.box_W.max.y(),
-                  scene_.box_W.max.z());
+    logger_->info(
+        "scene {}: {} triangles ({} degenerate, {} duplicate removed), box [{} {} {}] - "
+        "[{} {} {}]",
+        scene_.name, scene_.mesh_W.triangles.size(), scene_.cleanup.degenerate_removed,
+        scene_.cleanup.duplicate_removed, scene_.box_W.min.x(), scene_.box_W.min.y(),
+        scene_.box_W.min.z(), scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z());
     robot_ = loadRobot(root.getSection("robot"));
     map_ = registry_.create<VolumetricMap>(root.getPlugin("map"));
     map_->setup(scene_.box_W);
     sensor_ = registry_.create<Sensor>(root.getPlugin("sensor"));
     sensor_->setup(scene_, rng.derive("sensor"));
+    surface_ = registry_.create<SurfaceModel>(root.getPlugin("surface"));
+    surface_->setup(scene_.box_W);
     checker_ = registry_.create<CollisionChecker>(root.getPlugin("collision"));
     checker_->setup(robot_, *map_);
     {
       CpuTimer timer(cpu_s_, "ground_truth");
-      free_gt_ = computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W,
-                                  map_->resolution());
+      free_gt_ =
+          computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W, map_->resolution());
     }
-    logger_->info("ground truth: {:.1f} m^3 free and reachable, {:.1f} m^3 structure, {:.1f} m^3 "
-                  "enclosed (excluded)",
-                  free_gt_.free_volume_m3, free_gt_.structure_volume_m3,
-                  free_gt_.enclosed_volume_m3);
+    logger_->info(
+        "ground truth: {:.1f} m^3 free and reachable, {:.1f} m^3 structure, {:.1f} m^3 "
+        "enclosed (excluded)",
+        free_gt_.free_volume_m3, free_gt_.structure_volume_m3, free_gt_.enclosed_volume_m3);
     markStartFree(root.getSection("run").getDouble("start_free_radius_m"));
+    {
+      CpuTimer timer(cpu_s_, "ground_truth");
+      surface_gt_ = sampleSurface(scene_.mesh_W, scene_.box_W,
+                                  root.getSection("run").getDouble("ground_truth_spacing_m"));
+      const SensorModel sensor = sensor_->model();
+      computeObservability(surface_gt_, scene_.mesh_W, free_gt_, sensor.max_range_m,
+                           sensor.min_range_m, 0.5 * sensor.fov_vertical_rad);
+    }
+    logger_->info("ground truth surface: {:.1f} m^2 in the box, {} points, {:.1f} % observable",
+                  surface_gt_.area_m2, surface_gt_.points_W.size(),
+                  100 * surface_gt_.observable_share);
     audit_ = std::make_unique<CollisionAudit>(scene_.mesh_W, robot_.collision);
     if (audit_->collides(scene_.start)) {
       throw SceneError("scene.start: the robot at the start pose intersects the structure");
@@ -185,6 +218,7 @@ class Mission {
     context.registry = &registry_;
     context.map = map_.get();
     context.checker = checker_.get();
+    context.surface = surface_.get();
     context.sensor = sensor_->model();
     context.sensor.T_B_C = robot_.T_B_C;
     context.robot = robot_;
@@ -205,8 +239,9 @@ class Mission {
                     scene_.start.p_W + Vec3::Constant(radius_m)};
     // Map cells whose centre is in the cube reach half a cell beyond it.
     const double half = 0.5 * map_->resolution();
-    const Aabb reach = Aabb{cube.min - Vec3::Constant(half), cube.max + Vec3::Constant(half)}
-                           .intersection(scene_.box_W);
+    const Aabb reach =
+        Aabb{cube.min - Vec3::Constant(half), cube.max + Vec3::Constant(half)}.intersection(
+            scene_.box_W);
     for (double x = reach.min.x(); x <= reach.max.x(); x += half) {
       for (double y = reach.min.y(); y <= reach.max.y(); y += half) {
         for (double z = reach.min.z(); z <= reach.max.z(); z += half) {
@@ -232,6 +267,10 @@ class Mission {
       CpuTimer timer(cpu_s_, "mapping");
       map_->integrate(frame);
     }
+    {
+      CpuTimer timer(cpu_s_, "surface_model");
+      surface_->integrate(frame);
+    }
     ++frames_;
     since_frame_s_ = 0;
   }
@@ -247,16 +286,31 @@ class Mission {
   /// at the camera rate; stops early when the rest of it is no longer free.
   /// Returns whether the robot moved at all.
   bool moveTo(const Pose4& target, double max_time_s) {
-    const Pose4 start = q_;
-    const Vec3 delta = target.p_W - start.p_W;
-    const double dyaw = wrapAngle(target.yaw_rad - start.yaw_rad);
-    const double duration =
-        std::max(delta.norm() / robot_.max_speed_mps, std::abs(dyaw) / robot_.max_yaw_rate_radps);
-    if (duration <= 1e-9) return false;
-    if (!segmentFree(start, target)) {
+    if (durationTo(target) <= 1e-9) return false;
+    if (!segmentFree(q_, target)) {
       ++rejected_segments_;
       return false;
     }
+    fly(target, max_time_s, /*recheck=*/true);
+    return true;
+  }
+
+  /// An escape: flown without the map check, which the caller did itself.
+  void forceMove(const Pose4& target) {
+    fly(target, std::numeric_limits<double>::infinity(), /*recheck=*/false);
+  }
+
+  /// Time to fly q_ -> target at the velocity and yaw-rate limits.
+  double durationTo(const Pose4& target) const {
+    return std::max((target.p_W - q_.p_W).norm() / robot_.max_speed_mps,
+                    std::abs(wrapAngle(target.yaw_rad - q_.yaw_rad)) / robot_.max_yaw_rate_radps);
+  }
+
+  void fly(const Pose4& target, double max_time_s, bool recheck) {
+    const Pose4 start = q_;
+    const Vec3 delta = target.p_W - start.p_W;
+    const double dyaw = wrapAngle(target.yaw_rad - start.yaw_rad);
+    const double duration = durationTo(target);
     auto at = [&](double s) {
       Pose4 q;
       q.p_W = start.p_W + s * delta;
@@ -276,17 +330,49 @@ class Mission {
       if (since_frame_s_ >= frame_period_s_ - 1e-9) {
         capture();
         record();
-        if (elapsed < duration - 1e-9 && !segmentFree(q_, target)) {
+        if (recheck && elapsed < duration - 1e-9 && !segmentFree(q_, target)) {
           ++aborted_segments_;
           capture();
-          return true;
+          return;
         }
       }
-      if (time_s_ >= max_time_s) return true;
+      if (time_s_ >= max_time_s) return;
     }
     capture();  // the camera fires at every stop
     record();
-    return true;
+  }
+
+  bool poseFree(const Pose4& q) {
+    CpuTimer timer(cpu_s_, "collision_checks");
+    return checker_->isFree(q, UnknownPolicy::kBlocked);
+  }
+
+  /// A newly seen obstacle can end up inside the safety margin around the
+  /// robot, so the map calls its pose blocked although the audit finds no
+  /// contact; no plan can start from there. Step straight out to the nearest
+  /// free pose (26 directions, up to 1.2 m), checking the segment from just
+  /// past the start, the only part that may touch the margin.
+  void escape() {
+    static constexpr double kStepsM[] = {0.3, 0.6, 0.9, 1.2};
+    for (double distance : kStepsM) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
+            const Vec3 dir = Vec3(dx, dy, dz).normalized();
+            Pose4 target = q_;
+            target.p_W += distance * dir;
+            Pose4 first = q_;
+            first.p_W += 0.1 * dir;
+            if (!poseFree(target) || !segmentFree(first, target)) continue;
+            ++escapes_;
+            logger_->info("escape: pose blocked in the map, stepping {:.1f} m out", distance);
+            forceMove(target);
+            return;
+          }
+        }
+      }
+    }
   }
 
   bool segmentFree(const Pose4& a, const Pose4& b) {
@@ -299,8 +385,8 @@ class Mission {
     for (const Pose4& wp : waypoints) {
       if (!moveTo(wp, max_time_s)) break;
       moved = true;
-      const bool reached = (q_.p_W - wp.p_W).norm() < 1e-6 &&
-                           std::abs(wrapAngle(q_.yaw_rad - wp.yaw_rad)) < 1e-6;
+      const bool reached =
+          (q_.p_W - wp.p_W).norm() < 1e-6 && std::abs(wrapAngle(q_.yaw_rad - wp.yaw_rad)) < 1e-6;
       if (!reached || time_s_ >= max_time_s) break;
     }
     return moved;
@@ -314,13 +400,25 @@ class Mission {
     }
   }
 
+  void addCoveragePoint() {
+    CpuTimer timer(cpu_s_, "metrics");
+    reconstruction_ = surface_->extract(scene_.box_W);
+    coverage_ = evaluateCoverage(surface_gt_, reconstruction_,
+                                 config_.root.getSection("run").getDouble("coverage_threshold_m"));
+    coverage_curve_.push_back(json{{"t_s", time_s_},
+                                   {"surface_coverage", coverage_.surface_coverage},
+                                   {"observable_coverage", coverage_.observable_coverage},
+                                   {"avg_confidence", coverage_.avg_confidence},
+                                   {"explored_free_fraction", explored_fraction_}});
+  }
+
   void measureExplored() {
     CpuTimer timer(cpu_s_, "metrics");
     const std::size_t mapped = countMappedFree(
         free_gt_, [this](const Vec3& p_W) { return map_->state(p_W) == CellState::kFree; });
-    explored_fraction_ = free_gt_.free_count
-                             ? static_cast<double>(mapped) / static_cast<double>(free_gt_.free_count)
-                             : 1.0;
+    explored_fraction_ =
+        free_gt_.free_count ? static_cast<double>(mapped) / static_cast<double>(free_gt_.free_count)
+                            : 1.0;
   }
 
   static std::string percent(double fraction) {
@@ -334,22 +432,23 @@ class Mission {
     // ETA from the pace of exploration so far, capped by the time limit.
     double eta_sim = max_time_s - time_s_;
     if (explored_fraction_ > 0 && time_s_ > 0) {
-      eta_sim = std::min(eta_sim, time_s_ * (stop_fraction - explored_fraction_) /
-                                      explored_fraction_);
+      eta_sim =
+          std::min(eta_sim, time_s_ * (stop_fraction - explored_fraction_) / explored_fraction_);
     }
     const double eta_wall = time_s_ > 0 ? eta_sim * wall / time_s_ : 0;
     if (options_.progress_bar) {
       const int width = 30;
-      const int filled = static_cast<int>(width * std::min(1.0, explored_fraction_ / stop_fraction));
+      const int filled =
+          static_cast<int>(width * std::min(1.0, explored_fraction_ / stop_fraction));
       std::fprintf(stderr, "\r[%s%s] sim %s  explored %5.1f %%  path %6.1f m  ETA %s ",
                    std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
                    formatDuration(time_s_).c_str(), 100 * explored_fraction_, path_length_m_,
                    formatDuration(std::max(0.0, eta_wall)).c_str());
       std::fflush(stderr);
-      log_sink_->log(spdlog::details::log_msg(
-          "surfscout", spdlog::level::info,
-          fmt::format("sim {:.1f} s, explored {:.1f} %, path {:.1f} m", time_s_,
-                      100 * explored_fraction_, path_length_m_)));
+      log_sink_->log(
+          spdlog::details::log_msg("surfscout", spdlog::level::info,
+                                   fmt::format("sim {:.1f} s, explored {:.1f} %, path {:.1f} m",
+                                               time_s_, 100 * explored_fraction_, path_length_m_)));
     } else {
       logger_->info("sim {} explored {:.1f} % path {:.1f} m collisions {} ETA {} (wall)",
                     formatDuration(time_s_), 100 * explored_fraction_, path_length_m_, collisions_,
@@ -360,6 +459,23 @@ class Mission {
   void terminate(std::string by, std::string message) {
     terminated_by_ = std::move(by);
     termination_message_ = std::move(message);
+  }
+
+  /// P_surf over the whole box, for inspection (planners run their own, local analyses).
+  void writeLowConfidence(const std::filesystem::path& dir) {
+    auto analyzer = registry_.create<SurfaceAnalyzer>(config_.root.getPlugin("analysis"));
+    analyzer->setup();
+    SurfaceAnalysis analysis;
+    {
+      CpuTimer timer(cpu_s_, "analysis");
+      analysis = analyzer->analyze(reconstruction_, scene_.box_W, surface_->resolution());
+    }
+    if (analysis.status != SurfaceAnalysis::Status::kOk) {
+      logger_->info("surface analysis at the end: {}", analysis.message);
+    }
+    writeSurfacePly(dir / "low_confidence.ply", analysis.low_confidence);
+    logger_->info("low-confidence surface: {} of {} tentative samples",
+                  analysis.low_confidence.size(), analysis.tentative.size());
   }
 
   void writeResults() {
@@ -373,6 +489,7 @@ class Mission {
     metrics["collisions"] = collisions_;
     metrics["rejected_segments"] = rejected_segments_;
     metrics["aborted_segments"] = aborted_segments_;
+    metrics["escapes"] = escapes_;
     metrics["terminated_by"] = terminated_by_;
     metrics["termination_message"] = termination_message_;
     metrics["wall_time_s"] = wall_time_s_;
@@ -380,32 +497,47 @@ class Mission {
     metrics["frames"] = frames_;
     metrics["planner_calls"] = plan_calls_;
     json cpu = cpu_s_;
-    for (const auto& [module, seconds] : planner_->moduleCpuTimes()) cpu["planner." + module] = seconds;
+    for (const auto& [module, seconds] : planner_->moduleCpuTimes())
+      cpu["planner." + module] = seconds;
     metrics["cpu_time_s"] = cpu;
     metrics["seed"] = seed_;
     metrics["git_revision"] = gitRevision();
     metrics["version"] = versionString();
-    metrics["scene"] = json{{"name", scene_.name},
-                            {"triangles", scene_.mesh_W.triangles.size()},
-                            {"degenerate_removed", scene_.cleanup.degenerate_removed},
-                            {"duplicate_removed", scene_.cleanup.duplicate_removed},
-                            {"box_min_m", {scene_.box_W.min.x(), scene_.box_W.min.y(), scene_.box_W.min.z()}},
-                            {"box_max_m", {scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z()}},
-                            {"true_free_volume_m3", free_gt_.free_volume_m3},
-                            {"structure_volume_m3", free_gt_.structure_volume_m3},
-                            {"enclosed_volume_m3", free_gt_.enclosed_volume_m3}};
+    metrics["scene"] =
+        json{{"name", scene_.name},
+             {"triangles", scene_.mesh_W.triangles.size()},
+             {"degenerate_removed", scene_.cleanup.degenerate_removed},
+             {"duplicate_removed", scene_.cleanup.duplicate_removed},
+             {"box_min_m", {scene_.box_W.min.x(), scene_.box_W.min.y(), scene_.box_W.min.z()}},
+             {"box_max_m", {scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z()}},
+             {"true_free_volume_m3", free_gt_.free_volume_m3},
+             {"structure_volume_m3", free_gt_.structure_volume_m3},
+             {"enclosed_volume_m3", free_gt_.enclosed_volume_m3}};
     metrics["planner"] = config_.root.getPlugin("planner").type;
+    metrics["surface_coverage"] = coverage_.surface_coverage;
+    metrics["observable_coverage"] = coverage_.observable_coverage;
+    metrics["observable_share"] = coverage_.observable_share;
+    metrics["avg_confidence"] = coverage_.avg_confidence;
+    metrics["confidence_histogram"] = coverage_.confidence_histogram;
+    metrics["reconstructed_points"] = coverage_.reconstructed_points;
+    metrics["ground_truth_points"] = coverage_.gt_points;
+    metrics["ground_truth_area_m2"] = surface_gt_.area_m2;
+    metrics["coverage_curve"] = coverage_curve_;
     writeFileAtomically(dir / "trajectory.csv", "t_s,x_m,y_m,z_m,yaw_rad\n" + trajectory_);
     writeFileAtomically(dir / "config.resolved.yaml",
                         "# resolved config: every key, defaults filled in\n"
-                        "# seed: " + std::to_string(seed_) + "\n# git_revision: " + gitRevision() +
-                            "\n" + toYaml(config_.root));
-    if (!options_.config_text.empty()) writeFileAtomically(dir / "config.yaml", options_.config_text);
+                        "# seed: " +
+                            std::to_string(seed_) + "\n# git_revision: " + gitRevision() + "\n" +
+                            toYaml(config_.root));
+    if (!options_.config_text.empty())
+      writeFileAtomically(dir / "config.yaml", options_.config_text);
     if (config_.root.getSection("run").getBool("save_octomap")) {
       const fs::path tmp = dir / ".octomap.bt.tmp";
       map_->save(tmp);
       fs::rename(tmp, dir / "octomap.bt");
     }
+    writeSurfacePly(dir / "surface.ply", reconstruction_);
+    if (config_.root.getSection("run").getBool("analyze_at_end")) writeLowConfidence(dir);
     writeFileAtomically(dir / "metrics.json", metrics.dump(2) + "\n");
     logger_->info("results written to {}", fs::absolute(dir).string());
     logger_->flush();
@@ -429,6 +561,11 @@ class Mission {
   std::unique_ptr<Sensor> sensor_;
   std::unique_ptr<CollisionChecker> checker_;
   std::unique_ptr<Planner> planner_;
+  std::unique_ptr<SurfaceModel> surface_;
+  SurfaceGroundTruth surface_gt_;
+  std::vector<SurfacePoint> reconstruction_;
+  CoverageResult coverage_;
+  json coverage_curve_ = json::array();
 
   Pose4 q_;
   double time_s_ = 0;
@@ -440,6 +577,7 @@ class Mission {
   std::size_t collisions_ = 0;
   std::size_t rejected_segments_ = 0;
   std::size_t aborted_segments_ = 0;
+  std::size_t escapes_ = 0;
   std::size_t frames_ = 0;
   std::size_t plan_calls_ = 0;
   std::map<std::string, double> cpu_s_;
@@ -461,6 +599,9 @@ ParamSpecs experimentSchema() {
       .plugin("map", "volumetric_map", "octomap", "Volumetric map plugin")
       .plugin("sensor", "sensor", "depth_camera", "Sensor plugin")
       .plugin("collision", "collision_checker", "fcl", "Collision checker plugin")
+      .plugin("surface", "surface_model", "tsdf", "Surface model plugin")
+      .plugin("analysis", "surface_analyzer", "poisson",
+              "Surface analyzer for the end-of-run low-confidence export")
       .plugin("planner", "planner", "rh_nbv", "Planner plugin");
   return specs;
 }

@@ -26,24 +26,36 @@ std::string unitText(const ParamSpec& spec) { return spec.unit.empty() ? "" : " 
 
 const char* toString(ParamType type) {
   switch (type) {
-    case ParamType::kBool: return "bool";
-    case ParamType::kInt: return "int";
-    case ParamType::kDouble: return "double";
-    case ParamType::kString: return "string";
-    case ParamType::kPath: return "path";
-    case ParamType::kDoubleList: return "list<double>";
-    case ParamType::kStringList: return "list<string>";
-    case ParamType::kPlugin: return "plugin";
-    case ParamType::kSection: return "section";
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kInt:
+      return "int";
+    case ParamType::kDouble:
+      return "double";
+    case ParamType::kString:
+      return "string";
+    case ParamType::kPath:
+      return "path";
+    case ParamType::kDoubleList:
+      return "list<double>";
+    case ParamType::kStringList:
+      return "list<string>";
+    case ParamType::kPlugin:
+      return "plugin";
+    case ParamType::kSection:
+      return "section";
   }
   return "?";
 }
 
 std::string ParamSpec::rule() const {
   switch (type) {
-    case ParamType::kBool: return "expected true or false";
-    case ParamType::kInt: return "expected an integer" + rangeText(*this) + unitText(*this);
-    case ParamType::kDouble: return "expected a finite number" + rangeText(*this) + unitText(*this);
+    case ParamType::kBool:
+      return "expected true or false";
+    case ParamType::kInt:
+      return "expected an integer" + rangeText(*this) + unitText(*this);
+    case ParamType::kDouble:
+      return "expected a finite number" + rangeText(*this) + unitText(*this);
     case ParamType::kString: {
       if (allowed.empty()) return "expected a string";
       std::string text = "expected one of {";
@@ -52,16 +64,19 @@ std::string ParamSpec::rule() const {
       }
       return text + "}";
     }
-    case ParamType::kPath: return "expected a file path";
+    case ParamType::kPath:
+      return "expected a file path";
     case ParamType::kDoubleList: {
       std::string text = "expected a list of ";
       text += list_size ? std::to_string(list_size) + " " : "";
       return text + "finite numbers" + rangeText(*this) + unitText(*this);
     }
-    case ParamType::kStringList: return "expected a list of strings";
+    case ParamType::kStringList:
+      return "expected a list of strings";
     case ParamType::kPlugin:
       return "expected a map with `type:` naming a " + plugin_interface + " plugin";
-    case ParamType::kSection: return "expected a map";
+    case ParamType::kSection:
+      return "expected a map";
   }
   return "";
 }
@@ -129,16 +144,15 @@ ParamSpecs& ParamSpecs::path(std::string name, std::string def, std::string doc)
   return add(std::move(spec));
 }
 
-ParamSpecs& ParamSpecs::textList(std::string name, std::vector<std::string> def,
-                                 std::string doc) {
+ParamSpecs& ParamSpecs::textList(std::string name, std::vector<std::string> def, std::string doc) {
   ParamSpec spec = makeSpec(std::move(name), ParamType::kStringList, std::move(doc));
   spec.default_value = std::move(def);
   return add(std::move(spec));
 }
 
 ParamSpecs& ParamSpecs::list(std::string name, std::vector<double> def, std::size_t size,
-                             std::optional<double> min, std::optional<double> max,
-                             std::string unit, std::string doc) {
+                             std::optional<double> min, std::optional<double> max, std::string unit,
+                             std::string doc) {
   ParamSpec spec = makeSpec(std::move(name), ParamType::kDoubleList, std::move(doc));
   spec.default_value = std::move(def);
   spec.list_size = size;

@@ -6,8 +6,8 @@ namespace surfscout {
 
 const std::vector<std::string>& knownInterfaces() {
   static const std::vector<std::string> kInterfaces = {
-      "collision_checker", "planner", "sampler", "sensor", "surface_model", "tour_solver",
-      "volumetric_map"};
+      "collision_checker", "planner",       "sampler",     "sensor",
+      "surface_analyzer",  "surface_model", "tour_solver", "volumetric_map"};
   return kInterfaces;
 }
 
@@ -31,8 +31,8 @@ const Registry::Entry& Registry::lookup(const std::string& interface,
   if (it == entries_.end()) {
     std::string known;
     for (const auto& n : names(interface)) known += (known.empty() ? "" : ", ") + n;
-    throw RegistryError("unknown " + interface + " plugin '" + name + "'; known: " +
-                        (known.empty() ? "(none loaded)" : known));
+    throw RegistryError("unknown " + interface + " plugin '" + name +
+                        "'; known: " + (known.empty() ? "(none loaded)" : known));
   }
   return it->second;
 }

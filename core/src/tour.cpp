@@ -30,7 +30,9 @@ std::vector<int> ownerOf(const std::vector<std::vector<int>>& clusters, int num_
   return owner;
 }
 
-std::string what(const TourProblem& problem) { return problem.clusters.empty() ? "node" : "cluster"; }
+std::string unitName(const TourProblem& problem) {
+  return problem.clusters.empty() ? "node" : "cluster";
+}
 
 }  // namespace
 
@@ -83,8 +85,8 @@ std::optional<std::string> checkProblem(const TourProblem& problem) {
     const std::size_t num_clusters =
         problem.clusters.empty() ? static_cast<std::size_t>(n) : problem.clusters.size();
     if (s == e && num_clusters != 1) {
-      return "start and end are both node " + std::to_string(s) +
-             ": only a one-" + what(problem) +
+      return "start and end are both node " + std::to_string(s) + ": only a one-" +
+             unitName(problem) +
              " problem starts and ends at one node (a closed tour returns to its start by itself)";
     }
     if (s != e && owner[s] == owner[e]) {
@@ -111,13 +113,13 @@ std::optional<std::string> checkTour(const TourProblem& problem, const std::vect
   }
   for (std::size_t c = 0; c < clusters.size(); ++c) {
     if (visits[c] != 1) {
-      return what(problem) + " " + std::to_string(c) + " is visited " + std::to_string(visits[c]) +
-             " times, not once";
+      return unitName(problem) + " " + std::to_string(c) + " is visited " +
+             std::to_string(visits[c]) + " times, not once";
     }
   }
   if (problem.start && order.front() != *problem.start) {
-    return "the tour starts at node " + std::to_string(order.front()) + ", not at the fixed start " +
-           std::to_string(*problem.start);
+    return "the tour starts at node " + std::to_string(order.front()) +
+           ", not at the fixed start " + std::to_string(*problem.start);
   }
   if (problem.end && order.back() != *problem.end) {
     return "the tour ends at node " + std::to_string(order.back()) + ", not at the fixed end " +
@@ -455,15 +457,16 @@ class TsplibParser {
     // The header loop resumes on the line after the last value read.
     const std::string& text = lines_[row_ - 1];
     if (text.find_first_not_of(" \t\r", col_) != std::string::npos) {
-      fail(static_cast<int>(row_), "unexpected text after the " + key + " data: '" +
-                                       trim(text.substr(col_)) + "'");
+      fail(static_cast<int>(row_),
+           "unexpected text after the " + key + " data: '" + trim(text.substr(col_)) + "'");
     }
   }
 
   void edgeWeights(int n, int line) {
     if (weight_format_.empty() || weight_format_ == "FUNCTION") {
-      fail(line, "EDGE_WEIGHT_SECTION needs EDGE_WEIGHT_FORMAT (FULL_MATRIX, UPPER_ROW, "
-                 "LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW) before it");
+      fail(line,
+           "EDGE_WEIGHT_SECTION needs EDGE_WEIGHT_FORMAT (FULL_MATRIX, UPPER_ROW, "
+           "LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW) before it");
     }
     weights_.assign(static_cast<std::size_t>(n) * n, 0.0);
     const bool full = weight_format_ == "FULL_MATRIX";

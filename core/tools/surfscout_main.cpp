@@ -2,18 +2,20 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <unistd.h>
 
+#include "eval_command.hpp"
 #include "surfscout/config.hpp"
 #include "surfscout/experiment.hpp"
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/registry.hpp"
 #include "surfscout/robot.hpp"
 #include "surfscout/scene.hpp"
+#include "tour_command.hpp"
 
 namespace {
 
@@ -42,8 +44,11 @@ json valueToJson(const surfscout::ParamValue& value) {
 json specsToJson(const ParamSpecs& specs) {
   json out = json::array();
   for (const ParamSpec& spec : specs.specs()) {
-    json p{{"name", spec.name}, {"type", surfscout::toString(spec.type)},
-           {"unit", spec.unit}, {"doc", spec.doc}, {"rule", spec.rule()}};
+    json p{{"name", spec.name},
+           {"type", surfscout::toString(spec.type)},
+           {"unit", spec.unit},
+           {"doc", spec.doc},
+           {"rule", spec.rule()}};
     p["required"] = !spec.default_value.has_value();
     if (spec.default_value) p["default"] = valueToJson(*spec.default_value);
     if (spec.min) p["min"] = *spec.min;
@@ -90,7 +95,8 @@ int cmdPlugins(bool as_json) {
     for (const auto& interface : surfscout::knownInterfaces()) {
       json plugins = json::array();
       for (const auto* info : host.registry().list(interface)) {
-        plugins.push_back(json{{"name", info->name}, {"doc", info->doc},
+        plugins.push_back(json{{"name", info->name},
+                               {"doc", info->doc},
                                {"library", info->library},
                                {"parameters", specsToJson(info->params)}});
       }
@@ -159,22 +165,37 @@ int main(int argc, char** argv) {
   run->add_option("--set", run_sets, "Override a key: a.b.c=VALUE (repeatable)");
   run->add_flag("--no-progress", no_progress, "Plain log lines even on a terminal");
 
+  auto* tour = app.add_subcommand("tour", "Solve a TSPLIB / GTSP-LIB instance, print JSON");
+  std::string tour_solver = "gtsp_two_opt", tour_file;
+  std::uint64_t tour_seed = 1;
+  double tour_budget_s = 10.0;
+  tour->add_option("--solver", tour_solver, "Tour solver plugin")->capture_default_str();
+  tour->add_option("file", tour_file, "Instance file (.tsp, .gtsp)")->required();
+  tour->add_option("--seed", tour_seed, "Random seed")->capture_default_str();
+  tour->add_option("--budget-s", tour_budget_s, "Wall-clock budget")->capture_default_str();
+
+  surfscout::EvalOptions eval_options;
+  auto* eval = surfscout::addEvalSubcommand(app, eval_options);
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (plugins->parsed()) return cmdPlugins(as_json);
+    if (tour->parsed()) {
+      return surfscout::runTourCommand(tour_solver, tour_file, tour_seed, tour_budget_s);
+    }
+    if (eval->parsed()) return surfscout::runEvalCommand(eval_options);
     surfscout::PluginHost host;
     host.loadDefaultPaths();
     reportLoadErrors(host);
     const auto schema = surfscout::experimentSchema();
     if (validate->parsed()) {
-      const auto config = surfscout::loadConfig(validate_file, parseOverrides(validate_sets, {}),
-                                                schema, host);
+      const auto config =
+          surfscout::loadConfig(validate_file, parseOverrides(validate_sets, {}), schema, host);
       const auto& root = config.root;
-      std::cout << validate_file << ": OK (planner " << root.getPlugin("planner").type
-                << ", map " << root.getPlugin("map").type << ", sensor "
-                << root.getPlugin("sensor").type << ", scene "
-                << root.getSection("scene").getString("mesh") << ", seed "
+      std::cout << validate_file << ": OK (planner " << root.getPlugin("planner").type << ", map "
+                << root.getPlugin("map").type << ", sensor " << root.getPlugin("sensor").type
+                << ", scene " << root.getSection("scene").getString("mesh") << ", seed "
                 << root.getInt("seed") << ")\n";
       return 0;
     }

@@ -1,13 +1,15 @@
 // `gtsp_two_opt`: GTSP tours (one node per cluster; open or closed; optional
 // fixed start and end node) after Hu & Raidl (2008). A tour is a cluster order
 // plus a node per cluster. For a fixed order the best nodes are a shortest path
-// through the layered graph of the clusters ("cluster optimisation"), and the
-// generalised 2-opt neighbourhood evaluates every segment reversal of the order
-// with the nodes re-chosen optimally, in O(s^3) per move for clusters of s
-// nodes, by growing the reversed segment's all-pairs shortest paths one
-// cluster at a time against shortest-path labels from both ends of the tour.
-// Or-opt moves of 1-3 clusters (a single cluster re-choosing its node) follow,
-// then iterated local search: double-bridge kicks of the best tour, each
+// through the layered graph of the clusters ("cluster optimisation"). The
+// generalised 2-opt neighbourhood evaluates a reversal of slots [i, j] of the
+// order with every node re-chosen: a shortest path from the labels of the
+// unchanged prefix, back through the reversed segment, to the labels of the
+// unchanged suffix, O((j - i) s^2) for clusters of s nodes. Two lower bounds,
+// kept up to date in O(s^2) as the segment grows, skip almost every reversal
+// unevaluated, and don't-look bits confine the search after a kick to where
+// the tour changed. Or-opt moves of 1-3 clusters (a single cluster re-choosing
+// its node) follow, then iterated local search: kicks of the best tour, each
 // followed by the descent, `max_restarts` times or until the budget runs out.
 // A plain TSP is the case of singleton clusters. Costs may be asymmetric.
 #include <algorithm>
@@ -31,6 +33,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxFreeForEnumeration = 3;
 /// Or-opt moves segments of 1 to this many clusters.
 constexpr int kMaxSegment = 3;
+/// Fewer free slots are kicked by a random order instead of a double bridge.
+constexpr int kMinFreeForDoubleBridge = 12;
 
 /// Improvements smaller than this (relative) are rounding noise; ignoring them
 /// guarantees the descent terminates.
@@ -41,9 +45,9 @@ class Budget {
   // NaN and negative budgets are spent already; huge ones are capped so the
   // deadline cannot overflow.
   explicit Budget(double budget_s)
-      : deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                     std::chrono::duration<double>(
-                                         budget_s > 0 ? std::min(budget_s, 1e6) : 0.0))) {}
+      : deadline_(Clock::now() +
+                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                      budget_s > 0 ? std::min(budget_s, 1e6) : 0.0))) {}
   bool expired() {
     if (!expired_ && Clock::now() >= deadline_) expired_ = true;
     return expired_;
@@ -119,7 +123,8 @@ class Frame {
       for (std::size_t b = 0; b < tokens; ++b) {
         if (a == b) continue;
         for (int u : candidates_[a]) {
-          for (int v : candidates_[b]) gap_[a * tokens + b] = std::min(gap_[a * tokens + b], cost(u, v));
+          for (int v : candidates_[b])
+            gap_[a * tokens + b] = std::min(gap_[a * tokens + b], cost(u, v));
         }
       }
     }
@@ -127,7 +132,9 @@ class Frame {
 
   double cost(int a, int b) const { return w_[static_cast<std::size_t>(a) * (n_ + 1) + b]; }
   /// The cheapest edge from a candidate of token a to one of token b.
-  double gap(int a, int b) const { return gap_[static_cast<std::size_t>(a) * candidates_.size() + b]; }
+  double gap(int a, int b) const {
+    return gap_[static_cast<std::size_t>(a) * candidates_.size() + b];
+  }
   const std::vector<int>& candidates(int token) const { return candidates_[token]; }
   int lo() const { return lo_; }
   int hi() const { return hi_; }
@@ -228,9 +235,21 @@ class Search {
     std::fill(dirty_.begin(), dirty_.end(), false);
   }
 
-  /// Double bridge on the free slots: A B C D -> A C B D.
+  /// Double bridge on the free slots (A B C D -> A C B D); below
+  /// kMinFreeForDoubleBridge free slots, where the few double bridges lead
+  /// back to the same local optima, a random order of them.
   void kick(Tour& t, Rng& rng) {
     const int count = f_.numFree();
+    if (count < kMinFreeForDoubleBridge) {
+      for (int k = count - 1; k > 0; --k) {
+        const int other = static_cast<int>(rng.index(k + 1));
+        std::swap(t.seq[f_.lo() + k], t.seq[f_.lo() + other]);
+        std::swap(t.sel[f_.lo() + k], t.sel[f_.lo() + other]);
+      }
+      active_.assign(t.seq.size(), true);
+      dirty_.assign(t.seq.size(), true);
+      return;
+    }
     int cuts[3];
     do {
       for (int& c : cuts) c = 1 + static_cast<int>(rng.index(count - 1));
@@ -401,40 +420,57 @@ class Search {
 
   const std::vector<int>& layer(const Tour& t, int slot) const {
     return slot == 0 || slot == static_cast<int>(t.seq.size()) ? root_layer_
-                                                                : f_.candidates(t.seq[slot]);
+                                                               : f_.candidates(t.seq[slot]);
   }
 
-  /// Cost of t with slots [i, j] reversed and every node re-chosen, for the
-  /// current root: min over x, w, u, y of
-  ///   F[i-1][x] + c(x, w) + path(u, w) + c(u, y) + B[j+1][y]
-  /// where w (cluster j) becomes the segment's first node, u (cluster i) its
-  /// last, and path(u, w) is the shortest path from w back through clusters
-  /// j-1..i+1 to u.
-  template <class Path>
-  double reversedCost(const Tour& t, int i, int j, const Path& path) {
-    const int size = static_cast<int>(t.seq.size());
+  /// entry_[w]: the cheapest way from the root through slots 0..i-1 into
+  /// candidate w of slot j, the first cluster of the reversed segment [i, j].
+  void entryLabels(const Tour& t, int i, int j) {
     const auto& before = layer(t, i - 1);
-    const auto& head = f_.candidates(t.seq[i]);
-    const auto& tail = f_.candidates(t.seq[j]);
-    const auto& after = layer(t, j + 1);
-    entry_.assign(tail.size(), kInf);
-    for (std::size_t w = 0; w < tail.size(); ++w) {
+    const auto& first = f_.candidates(t.seq[j]);
+    entry_.assign(first.size(), kInf);
+    for (std::size_t w = 0; w < first.size(); ++w) {
       for (std::size_t x = 0; x < before.size(); ++x) {
         const double label = i == 1 ? 0.0 : forward_[offset_[i - 1] + x];
-        entry_[w] = std::min(entry_[w], label + f_.cost(before[x], tail[w]));
+        entry_[w] = std::min(entry_[w], label + f_.cost(before[x], first[w]));
       }
     }
-    double total = kInf;
-    for (std::size_t u = 0; u < head.size(); ++u) {
-      double into = kInf;
-      for (std::size_t w = 0; w < tail.size(); ++w) into = std::min(into, entry_[w] + path(u, w));
-      double out = kInf;
+  }
+
+  /// exit_[u]: the cheapest way from candidate u of slot i, the last cluster
+  /// of the reversed segment [i, j], through slots j+1.. back to the root.
+  void exitLabels(const Tour& t, int i, int j) {
+    const int size = static_cast<int>(t.seq.size());
+    const auto& last = f_.candidates(t.seq[i]);
+    const auto& after = layer(t, j + 1);
+    exit_.assign(last.size(), kInf);
+    for (std::size_t u = 0; u < last.size(); ++u) {
       for (std::size_t y = 0; y < after.size(); ++y) {
         const double label = j + 1 == size ? 0.0 : backward_[offset_[j + 1] + y];
-        out = std::min(out, f_.cost(head[u], after[y]) + label);
+        exit_[u] = std::min(exit_[u], f_.cost(last[u], after[y]) + label);
       }
-      total = std::min(total, into + out);
     }
+  }
+
+  /// The cost of t with slots [i, j] reversed and every node re-chosen, for
+  /// the current root: a shortest path from entry_ (on cluster j) back through
+  /// clusters j-1..i+1 to exit_ (on cluster i), O((j - i) s^2) for clusters of
+  /// s nodes. Needs entryLabels and exitLabels of (i, j).
+  double reversedCost(const Tour& t, int i, int j) {
+    path_ = entry_;
+    for (int k = j - 1; k >= i; --k) {
+      const auto& from = f_.candidates(t.seq[k + 1]);
+      const auto& to = f_.candidates(t.seq[k]);
+      step_.assign(to.size(), kInf);
+      for (std::size_t v = 0; v < to.size(); ++v) {
+        for (std::size_t p = 0; p < from.size(); ++p) {
+          step_[v] = std::min(step_[v], path_[p] + f_.cost(from[p], to[v]));
+        }
+      }
+      path_.swap(step_);
+    }
+    double total = kInf;
+    for (std::size_t u = 0; u < path_.size(); ++u) total = std::min(total, path_[u] + exit_[u]);
     return total;
   }
 
@@ -445,44 +481,49 @@ class Search {
     reoptimize(t);
   }
 
-  /// Applies the first improving reversal of slots [i, j], j > i. The
-  /// segment's all-pairs shortest paths (rows: cluster i) are grown one
-  /// cluster a step, lazily: a reversal whose lower bound (cheapest cluster to
-  /// cluster edges, best labels) cannot beat the tour is skipped unevaluated,
-  /// and growth only happens when some j has to be evaluated.
+  /// Whether reversing [i, j] may beat the tour, by two lower bounds of its
+  /// reversedCost: the best labels and cheapest cluster-to-cluster edges around
+  /// the free-ended segment length (O(1)), then the exact entry into the
+  /// segment with its last node decoupled from the exit (O(s^2)). `inner[v]`
+  /// is the segment's shortest path between candidate v of its growing end
+  /// and any candidate of its other end; `entry_side` says which end grows.
+  bool promising(const Tour& t, int i, int j, bool entry_side) {
+    const int size = static_cast<int>(t.seq.size());
+    const double threshold = t.cost - tolerance(t.cost);
+    const double inner = *std::min_element(free_.begin(), free_.end());
+    const double coarse = min_forward_[i - 1] + f_.gap(t.seq[i - 1], t.seq[j]) + inner +
+                          f_.gap(t.seq[i], t.seq[j + 1 == size ? 0 : j + 1]) + min_backward_[j + 1];
+    if (coarse >= threshold) return false;
+    entryLabels(t, i, j);
+    exitLabels(t, i, j);
+    double into = kInf;
+    double out = kInf;
+    for (std::size_t w = 0; w < entry_.size(); ++w) {
+      into = std::min(into, entry_[w] + (entry_side ? free_[w] : 0.0));
+    }
+    for (std::size_t u = 0; u < exit_.size(); ++u) {
+      out = std::min(out, exit_[u] + (entry_side ? 0.0 : free_[u]));
+    }
+    return into + out < threshold;
+  }
+
+  /// Applies the first improving reversal of slots [i, j], j > i (segments
+  /// growing away from i), evaluated exactly only when promising().
   bool reverseFrom(Tour& t, int i) {
     if (i >= f_.hi()) return false;
-    const int size = static_cast<int>(t.seq.size());
-    const std::size_t rows = f_.candidates(t.seq[i]).size();
-    reach_.assign(rows * rows, kInf);
-    for (std::size_t u = 0; u < rows; ++u) reach_[u * rows + u] = 0;
-    int grown = i;
-    double inside = 0;
+    // free_[w]: shortest path from candidate w of slot j back to slot i.
+    free_.assign(f_.candidates(t.seq[i]).size(), 0.0);
     for (int j = i + 1; j <= f_.hi(); ++j) {
-      inside += f_.gap(t.seq[j], t.seq[j - 1]);
-      const int after = t.seq[j + 1 == size ? 0 : j + 1];
-      const double bound = min_forward_[i - 1] + f_.gap(t.seq[i - 1], t.seq[j]) + inside +
-                           f_.gap(t.seq[i], after) + min_backward_[j + 1];
-      if (bound >= t.cost - tolerance(t.cost)) continue;
-      for (; grown < j; ++grown) {
-        const auto& from = f_.candidates(t.seq[grown]);
-        const auto& to = f_.candidates(t.seq[grown + 1]);
-        grown_.assign(rows * to.size(), kInf);
-        for (std::size_t u = 0; u < rows; ++u) {
-          for (std::size_t w = 0; w < to.size(); ++w) {
-            double best = kInf;
-            for (std::size_t p = 0; p < from.size(); ++p) {
-              best = std::min(best, f_.cost(to[w], from[p]) + reach_[u * from.size() + p]);
-            }
-            grown_[u * to.size() + w] = best;
-          }
+      const auto& from = f_.candidates(t.seq[j - 1]);
+      const auto& to = f_.candidates(t.seq[j]);
+      step_.assign(to.size(), kInf);
+      for (std::size_t w = 0; w < to.size(); ++w) {
+        for (std::size_t p = 0; p < from.size(); ++p) {
+          step_[w] = std::min(step_[w], f_.cost(to[w], from[p]) + free_[p]);
         }
-        reach_.swap(grown_);
       }
-      const std::size_t cols = f_.candidates(t.seq[j]).size();
-      const double total = reversedCost(
-          t, i, j, [&](std::size_t u, std::size_t w) { return reach_[u * cols + w]; });
-      if (total < t.cost - tolerance(t.cost)) {
+      free_.swap(step_);
+      if (promising(t, i, j, true) && reversedCost(t, i, j) < t.cost - tolerance(t.cost)) {
         reverse(t, i, j);
         return true;
       }
@@ -490,41 +531,23 @@ class Search {
     return false;
   }
 
-  /// As reverseFrom for the reversals of slots [i, j], i < j, growing the
-  /// segment towards the start (rows: cluster j).
+  /// As reverseFrom for the reversals of slots [i, j], i < j (segments
+  /// growing towards the start).
   bool reverseTo(Tour& t, int j) {
     if (j <= f_.lo()) return false;
-    const int size = t.seq.size();
-    const std::size_t rows = f_.candidates(t.seq[j]).size();
-    reach_.assign(rows * rows, kInf);
-    for (std::size_t w = 0; w < rows; ++w) reach_[w * rows + w] = 0;
-    const int after = t.seq[j + 1 == size ? 0 : j + 1];
-    int grown = j;
-    double inside = 0;
+    // free_[u]: shortest path from slot j back to candidate u of slot i.
+    free_.assign(f_.candidates(t.seq[j]).size(), 0.0);
     for (int i = j - 1; i >= f_.lo(); --i) {
-      inside += f_.gap(t.seq[i + 1], t.seq[i]);
-      const double bound = min_forward_[i - 1] + f_.gap(t.seq[i - 1], t.seq[j]) + inside +
-                           f_.gap(t.seq[i], after) + min_backward_[j + 1];
-      if (bound >= t.cost - tolerance(t.cost)) continue;
-      for (; grown > i; --grown) {
-        const auto& from = f_.candidates(t.seq[grown]);
-        const auto& to = f_.candidates(t.seq[grown - 1]);
-        grown_.assign(rows * to.size(), kInf);
-        for (std::size_t w = 0; w < rows; ++w) {
-          for (std::size_t u = 0; u < to.size(); ++u) {
-            double best = kInf;
-            for (std::size_t p = 0; p < from.size(); ++p) {
-              best = std::min(best, reach_[w * from.size() + p] + f_.cost(from[p], to[u]));
-            }
-            grown_[w * to.size() + u] = best;
-          }
+      const auto& from = f_.candidates(t.seq[i + 1]);
+      const auto& to = f_.candidates(t.seq[i]);
+      step_.assign(to.size(), kInf);
+      for (std::size_t u = 0; u < to.size(); ++u) {
+        for (std::size_t p = 0; p < from.size(); ++p) {
+          step_[u] = std::min(step_[u], free_[p] + f_.cost(from[p], to[u]));
         }
-        reach_.swap(grown_);
       }
-      const std::size_t cols = f_.candidates(t.seq[i]).size();
-      const double total = reversedCost(
-          t, i, j, [&](std::size_t u, std::size_t w) { return reach_[w * cols + u]; });
-      if (total < t.cost - tolerance(t.cost)) {
+      free_.swap(step_);
+      if (promising(t, i, j, false) && reversedCost(t, i, j) < t.cost - tolerance(t.cost)) {
         reverse(t, i, j);
         return true;
       }
@@ -613,10 +636,12 @@ class Search {
   std::vector<int> parent_;
   std::vector<double> min_forward_;   // per slot: the best forward_ label (slot 0: 0)
   std::vector<double> min_backward_;  // per slot: the best backward_ label (slot size: 0)
-  std::vector<int> root_layer_;  // the root node alone: slot 0 and the wrap-around slot
-  std::vector<double> reach_;    // a reversed segment's all-pairs shortest paths
-  std::vector<double> grown_;
+  std::vector<int> root_layer_;       // the root node alone: slot 0 and the wrap-around slot
+  std::vector<double> free_;          // a reversed segment's free-ended lengths
+  std::vector<double> step_;
+  std::vector<double> path_;
   std::vector<double> entry_;
+  std::vector<double> exit_;
   std::vector<int> previous_;
   std::vector<bool> active_;  // don't-look bits: try moves around this slot
   std::vector<bool> dirty_;   // changed during this descent: try Or-opt here
@@ -643,8 +668,8 @@ std::optional<std::vector<double>> cacheCosts(const TourProblem& problem, std::s
       }
       entry = problem.cost(i, j);
       if (!std::isfinite(entry) || entry < 0) {
-        error = "cost(" + std::to_string(i) + ", " + std::to_string(j) + ") = " +
-                std::to_string(entry) + ": costs must be finite and >= 0";
+        error = "cost(" + std::to_string(i) + ", " + std::to_string(j) +
+                ") = " + std::to_string(entry) + ": costs must be finite and >= 0";
         return std::nullopt;
       }
     }

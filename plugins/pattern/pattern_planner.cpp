@@ -63,13 +63,14 @@ class PatternPlanner final : public Planner {
     const Vec3 center = box.center();
     const double z_top = box.max.z() - std::min(standoff_m_, 0.5 * box.size().z());
     // A rectangle loop, walked counter-clockwise, sampled every waypoint_spacing_m.
-    std::vector<Eigen::Vector2d> corners = {{lo.x(), lo.y()}, {hi.x(), lo.y()},
-                                            {hi.x(), hi.y()}, {lo.x(), hi.y()}};
+    std::vector<Eigen::Vector2d> corners = {
+        {lo.x(), lo.y()}, {hi.x(), lo.y()}, {hi.x(), hi.y()}, {lo.x(), hi.y()}};
     if (hi.x() <= lo.x() || hi.y() <= lo.y()) corners = {{center.x(), center.y()}};
     for (double z = box.min.z() + min_height_m_; z <= z_top + 1e-9; z += layer_spacing_m_) {
       for (std::size_t c = 0; c < corners.size(); ++c) {
         const Eigen::Vector2d a = corners[c], b = corners[(c + 1) % corners.size()];
-        const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / waypoint_spacing_m_)));
+        const int steps =
+            std::max(1, static_cast<int>(std::ceil((b - a).norm() / waypoint_spacing_m_)));
         for (int s = 0; s < steps; ++s) {
           const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(s) / steps);
           Pose4 q;
@@ -93,8 +94,8 @@ class PatternPlanner final : public Planner {
       if (context_.checker->isSegmentFree(q_curr, target, UnknownPolicy::kBlocked)) {
         result.status = PlanStatus::kPath;
         result.waypoints = {target};
-        result.message = "survey waypoint " + std::to_string(index_ + 1) + "/" +
-                         std::to_string(pattern_.size());
+        result.message =
+            "survey waypoint " + std::to_string(index_ + 1) + "/" + std::to_string(pattern_.size());
         return result;
       }
       if (auto detour = branchTowards(q_curr, target)) {
@@ -125,7 +126,8 @@ class PatternPlanner final : public Planner {
     if (tree.status == SampleStatus::kNoSample) return std::nullopt;
     std::size_t best = 0;
     for (std::size_t i = 1; i < tree.nodes.size(); ++i) {
-      if ((tree.nodes[i].q.p_W - target.p_W).norm() < (tree.nodes[best].q.p_W - target.p_W).norm()) {
+      if ((tree.nodes[i].q.p_W - target.p_W).norm() <
+          (tree.nodes[best].q.p_W - target.p_W).norm()) {
         best = i;
       }
     }

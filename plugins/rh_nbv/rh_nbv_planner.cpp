@@ -81,9 +81,9 @@ class RhNbvPlanner final : public Planner {
     if (gains[best] < min_gain_m3_) {
       if (++empty_plans_ >= done_after_) {
         result.status = PlanStatus::kDone;
-        result.message = "no configuration with visible unknown volume >= " +
-                         std::to_string(min_gain_m3_) + " m^3 in " + std::to_string(empty_plans_) +
-                         " plans in a row";
+        result.message =
+            "no configuration with visible unknown volume >= " + std::to_string(min_gain_m3_) +
+            " m^3 in " + std::to_string(empty_plans_) + " plans in a row";
         return result;
       }
     } else {
@@ -96,7 +96,8 @@ class RhNbvPlanner final : public Planner {
     }
     // Receding horizon: only the first edge of the best branch is executed.
     std::size_t first = best;
-    while (tree.nodes[first].parent != 0) first = static_cast<std::size_t>(tree.nodes[first].parent);
+    while (tree.nodes[first].parent != 0)
+      first = static_cast<std::size_t>(tree.nodes[first].parent);
     result.status = PlanStatus::kPath;
     result.waypoints = {tree.nodes[first].q};
     result.message = "best branch gain " + std::to_string(gains[best]) + " m^3";

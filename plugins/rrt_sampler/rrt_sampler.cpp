@@ -46,8 +46,8 @@ class RrtSampler final : public Sampler {
       return tree;
     }
     tree.nodes.push_back(TreeNode{request.root, -1, 0.0});
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::duration<double>(request.budget_s);
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(request.budget_s);
     // Attempts are bounded so a blocked region ends in kNoSample, not a spin.
     const long long max_attempts = attempts_per_node_ * std::max(1, request.max_nodes);
     bool timed_out = false;

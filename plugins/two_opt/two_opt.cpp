@@ -25,6 +25,8 @@ using Clock = std::chrono::steady_clock;
 constexpr int kMaxFreeForEnumeration = 3;
 /// Or-opt moves segments of 1 to this many nodes.
 constexpr int kMaxSegment = 3;
+/// Fewer free slots are kicked by a random order instead of a double bridge.
+constexpr int kMinFreeForDoubleBridge = 12;
 
 /// Improvements smaller than this (relative) are rounding noise; ignoring them
 /// guarantees the descent terminates.
@@ -35,9 +37,9 @@ class Budget {
   // NaN and negative budgets are spent already; huge ones are capped so the
   // deadline cannot overflow.
   explicit Budget(double budget_s)
-      : deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                     std::chrono::duration<double>(
-                                         budget_s > 0 ? std::min(budget_s, 1e6) : 0.0))) {}
+      : deadline_(Clock::now() +
+                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                      budget_s > 0 ? std::min(budget_s, 1e6) : 0.0))) {}
   bool expired() {
     if (!expired_ && Clock::now() >= deadline_) expired_ = true;
     return expired_;
@@ -162,15 +164,21 @@ class Search {
     }
   }
 
-  /// Double bridge on the free slots: A B C D -> A C B D.
+  /// Double bridge on the free slots (A B C D -> A C B D); below
+  /// kMinFreeForDoubleBridge free slots, where the few double bridges lead
+  /// back to the same local optima, a random order of them.
   void kick(std::vector<int>& x, Rng& rng) const {
     const int count = f_.numFree();
+    const auto first = x.begin() + f_.lo();
+    if (count < kMinFreeForDoubleBridge) {
+      for (int k = count - 1; k > 0; --k) std::swap(first[k], first[rng.index(k + 1)]);
+      return;
+    }
     int cuts[3];
     do {
       for (int& c : cuts) c = 1 + static_cast<int>(rng.index(count - 1));
       std::sort(cuts, cuts + 3);
     } while (cuts[0] == cuts[1] || cuts[1] == cuts[2]);
-    const auto first = x.begin() + f_.lo();
     std::rotate(first + cuts[0], first + cuts[1], first + cuts[2]);
   }
 
@@ -197,8 +205,8 @@ class Search {
           const int b = x[i];
           const int c = x[j];
           const int d = x[next(x, j)];
-          const double delta = f_.cost(a, c) + f_.cost(b, d) - f_.cost(a, b) - f_.cost(c, d) +
-                               backward - forward;
+          const double delta =
+              f_.cost(a, c) + f_.cost(b, d) - f_.cost(a, b) - f_.cost(c, d) + backward - forward;
           if (delta < -tolerance(total)) {
             std::reverse(x.begin() + i, x.begin() + j + 1);
             total += delta;
@@ -268,8 +276,8 @@ std::optional<std::vector<double>> cacheCosts(const TourProblem& problem, std::s
       if (i == j) continue;
       const double c = problem.cost(i, j);
       if (!std::isfinite(c) || c < 0) {
-        error = "cost(" + std::to_string(i) + ", " + std::to_string(j) + ") = " +
-                std::to_string(c) + ": costs must be finite and >= 0";
+        error = "cost(" + std::to_string(i) + ", " + std::to_string(j) +
+                ") = " + std::to_string(c) + ": costs must be finite and >= 0";
         return std::nullopt;
       }
       w[static_cast<std::size_t>(i) * (n + 1) + j] = c;
@@ -370,7 +378,6 @@ SURFSCOUT_PLUGIN(registry) {
       "two_opt",
       "TSP (open or closed, fixed start/end): nearest neighbour, 2-opt + Or-opt, iterated "
       "local search with double-bridge kicks",
-      specs, [](const surfscout::ParamSet& p) {
-        return std::make_unique<surfscout::TwoOptSolver>(p);
-      });
+      specs,
+      [](const surfscout::ParamSet& p) { return std::make_unique<surfscout::TwoOptSolver>(p); });
 }

@@ -11,3 +11,12 @@ endforeach()
 add_test(NAME docs.configuration_current
          COMMAND sh -c "${PROJECT_SOURCE_DIR}/scripts/gen-config-docs $<TARGET_FILE:surfscout> | diff -u ${PROJECT_SOURCE_DIR}/docs/configuration.md - && echo 'docs/configuration.md is current'")
 set_tests_properties(docs.configuration_current PROPERTIES LABELS integration)
+
+# Full runs on the built-in and the real scenes (minutes each): `ctest -L slow`.
+foreach(config plant_rh_nbv powerplant_rh_nbv plant_pattern powerplant_pattern)
+  add_test(NAME slow.${config}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/acceptance_run.sh $<TARGET_FILE:surfscout>
+                   ${PROJECT_SOURCE_DIR}/configs/${config}.yaml)
+  set_tests_properties(slow.${config} PROPERTIES LABELS slow TIMEOUT 3600 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+endforeach()

@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
     if (surfscout::conformance::registerSuite(host.registry(), *info)) {
       ++suites;
     } else {
-      std::cerr << "surfscout-conformance: no suite for interface '" << info->interface
-                << "' (plugin " << info->name << ")\n";
+      std::cerr << "surfscout-conformance: no suite for interface '"
+                << info->interface << "' (plugin " << info->name << ")\n";
       return 2;
     }
   }
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   int gtest_argc = static_cast<int>(gtest_args.size());
+  gtest_args.push_back(nullptr);  // argv[argc] must be null
   testing::InitGoogleTest(&gtest_argc, gtest_args.data());
   return RUN_ALL_TESTS();
 }

@@ -11,6 +11,7 @@ bool registerSuite(const Registry& registry, const PluginInfo& info) {
       {"sensor", &registerSensorSuite},
       {"volumetric_map", &registerVolumetricMapSuite},
       {"surface_model", &registerSurfaceModelSuite},
+      {"surface_analyzer", &registerSurfaceAnalyzerSuite},
       {"collision_checker", &registerCollisionCheckerSuite},
       {"sampler", &registerSamplerSuite},
       {"planner", &registerPlannerSuite},

@@ -229,7 +229,8 @@ double nearestNeighbourCost(const TourProblem& problem) {
   while (static_cast<int>(order.size()) < problem.num_nodes) {
     int best = -1;
     for (int v = 0; v < problem.num_nodes; ++v) {
-      if (!used[v] && (best < 0 || problem.cost(order.back(), v) < problem.cost(order.back(), best))) {
+      if (!used[v] &&
+          (best < 0 || problem.cost(order.back(), v) < problem.cost(order.back(), best))) {
         best = v;
       }
     }

@@ -25,9 +25,9 @@ inline constexpr int kPluginAbiVersion = 1;
 
 #define SURFSCOUT_PLUGIN_EXPORT __attribute__((visibility("default")))
 
-#define SURFSCOUT_PLUGIN(registry_var)                                            \
-  extern "C" SURFSCOUT_PLUGIN_EXPORT int surfscout_plugin_abi_version() {         \
-    return ::surfscout::kPluginAbiVersion;                                        \
-  }                                                                               \
-  extern "C" SURFSCOUT_PLUGIN_EXPORT void surfscout_register_plugins(             \
+#define SURFSCOUT_PLUGIN(registry_var)                                    \
+  extern "C" SURFSCOUT_PLUGIN_EXPORT int surfscout_plugin_abi_version() { \
+    return ::surfscout::kPluginAbiVersion;                                \
+  }                                                                       \
+  extern "C" SURFSCOUT_PLUGIN_EXPORT void surfscout_register_plugins(     \
       ::surfscout::Registry& registry_var)

@@ -20,9 +20,9 @@ class RobotError : public std::runtime_error {
 struct CollisionShape {
   enum class Kind { kBox, kCylinder, kSphere };
   Kind kind = Kind::kBox;
-  Vec3 box_size_m = Vec3::Zero();  // kBox: full edge lengths
-  double radius_m = 0;             // kCylinder, kSphere
-  double length_m = 0;             // kCylinder, along the shape's z
+  Vec3 box_size_m = Vec3::Zero();           // kBox: full edge lengths
+  double radius_m = 0;                      // kCylinder, kSphere
+  double length_m = 0;                      // kCylinder, along the shape's z
   Transform T_B_S = Transform::Identity();  // shape frame in the body frame
 
   /// Radius of a sphere about the body origin enclosing the shape.

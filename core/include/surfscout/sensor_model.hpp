@@ -41,7 +41,9 @@ struct DepthImage {
   double stamp_s = 0;  // simulated time
   std::vector<float> depth_m;
 
-  float at(int u, int v) const { return depth_m[static_cast<std::size_t>(v) * intrinsics.width + u]; }
+  float at(int u, int v) const {
+    return depth_m[static_cast<std::size_t>(v) * intrinsics.width + u];
+  }
   /// Unit-z direction of pixel (u, v) in C, i.e. the point at depth 1.
   Vec3 rayAtUnitDepth(double u, double v) const;
 };

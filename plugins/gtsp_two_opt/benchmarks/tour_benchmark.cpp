@@ -89,7 +89,8 @@ Run run(TourSolver& solver, const TourProblem& problem, double budget_s) {
   const auto start = std::chrono::steady_clock::now();
   Run r;
   r.result = solver.solve(problem, budget_s);
-  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  r.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (r.result.status != TourStatus::kInvalid) {
     if (auto error = surfscout::checkTour(problem, r.result.order)) {
       std::cerr << "tour_benchmark: invalid tour from solver: " << *error << "\n";
@@ -137,8 +138,7 @@ struct Stats {
 void printRow(const std::string& set, const std::string& solver, const Stats& s) {
   std::cout << "| " << set << " | " << solver << " | " << s.count << " | " << s.optimal << " | "
             << std::fixed << std::setprecision(3) << s.sum_gap / s.count << " | " << s.max_gap
-            << " | " << std::setprecision(2) << s.sum_ms / s.count << " | " << s.timeouts
-            << " |\n";
+            << " | " << std::setprecision(2) << s.sum_ms / s.count << " | " << s.timeouts << " |\n";
 }
 
 std::string machine() {
@@ -175,7 +175,10 @@ int main() {
 
   std::cout << "# tour_benchmark\n\nmachine: " << machine() << "\nseed " << kSeed
             << ", solvers with default parameters and a " << kSolverBudgetS
-            << " s budget; gap = (cost - reference) / reference.\n\n";
+            << " s budget; gap = (cost - reference) / reference.\nreference of the 100-200 node "
+               "rows: gtsp_two_opt with unbounded restarts for "
+            << reference_s << " s" << (reference_s < 10 ? " (SURFSCOUT_BENCH_FULL=1: 10 s)" : "")
+            << ".\n\n";
   std::cout << "| set | solver | instances | = ref | mean gap % | max gap % | ms/solve | "
                "timeouts |\n|---|---|---|---|---|---|---|---|\n";
 

@@ -22,8 +22,11 @@ ParamSpecs tsdfSpecs() {
   ParamSpecs specs;
   specs.real("voxel_size_m", 0.03125, 0.001, 1.0, "m", "edge length of a voxel (Table I)")
       .real("truncation_m", 0.125, 0.002, 10.0, "m",
-            "half-width of the band around each measured surface that a frame updates; at "
-            "least 2 voxels")
+            "depth of the band in front of each measured surface that a frame updates (and "
+            "the clamp of positive distances); at least 2 voxels")
+      .real("truncation_behind_m", 0.0625, 0.001, 10.0, "m",
+            "depth of the band behind each measured surface that a frame updates; between 1 "
+            "voxel and truncation_m")
       .real("max_weight", 10.0, 1.0, 1e6, "",
             "weight cap w_max: observations that make a surface point fully confident "
             "(confidence = weight / max_weight)")
@@ -40,6 +43,7 @@ TsdfConfig configFrom(const ParamSet& params) {
   TsdfConfig config;
   config.voxel_size_m = params.getDouble("voxel_size_m");
   config.truncation_m = params.getDouble("truncation_m");
+  config.truncation_behind_m = params.getDouble("truncation_behind_m");
   config.max_weight = params.getDouble("max_weight");
   config.max_integration_range_m = params.getDouble("max_integration_range_m");
   config.threads = static_cast<int>(params.getInt("threads"));
@@ -49,6 +53,15 @@ TsdfConfig configFrom(const ParamSet& params) {
         << ": must be at least 2 x voxel_size_m (" << 2 * config.voxel_size_m
         << "), otherwise the voxels on both sides of an obliquely seen surface can fall "
            "outside the band and its zero crossings are lost";
+    throw ParamError(out.str());
+  }
+  if (config.truncation_behind_m < config.voxel_size_m ||
+      config.truncation_behind_m > config.truncation_m) {
+    std::ostringstream out;
+    out << params.owner << ".truncation_behind_m = " << config.truncation_behind_m
+        << ": must lie in [voxel_size_m, truncation_m] = [" << config.voxel_size_m << ", "
+        << config.truncation_m
+        << "]: below one voxel the voxel behind a surface is missed and no zero crossing forms";
     throw ParamError(out.str());
   }
   return config;
@@ -73,6 +86,8 @@ class TsdfSurfaceModel final : public SurfaceModel {
     volume_.emplace(config_, box_W);
     lifecycle_.markSetUp();
   }
+
+  double resolution() const override { return config_.voxel_size_m; }
 
   void integrate(const DepthImage& frame) override {
     lifecycle_.requireSetUp("integrate");

@@ -20,7 +20,6 @@
 #include <vector>
 
 #include "surfscout/interfaces/surface_model.hpp"
-#include "surfscout/ply.hpp"
 #include "surfscout/sensor_model.hpp"
 #include "surfscout/types.hpp"
 
@@ -28,13 +27,15 @@ namespace surfscout::tsdf {
 
 struct TsdfConfig {
   double voxel_size_m = 0.03125;
-  double truncation_m = 0.125;
+  double truncation_m = 0.125;          // band in front of a measured surface
+  double truncation_behind_m = 0.0625;  // band behind it
   double max_weight = 10.0;
   double max_integration_range_m = 8.0;
   int threads = 2;
 };
 
-/// Index of a block (or, in VoxelIndex, of a voxel) on the integer lattice.
+/// A point of the integer lattice: the index of a block, or, where a variable
+/// says so (g, voxel), of a voxel.
 struct BlockIndex {
   int x = 0, y = 0, z = 0;
   friend bool operator==(const BlockIndex&, const BlockIndex&) = default;
@@ -73,9 +74,9 @@ class TsdfVolume {
   /// beyond the lattice's integer range.
   TsdfVolume(const TsdfConfig& config, const Aabb& box_W);
 
-  /// Fuses one frame; see docs/surface-model.md ("Integration"). Throws
-  /// std::invalid_argument on a frame whose pixel count does not match its
-  /// intrinsics.
+  /// Fuses one frame by projective integration (tsdf_volume.cpp: touchedBlocks,
+  /// VoxelProjector; docs/surface-model.md). Throws std::invalid_argument on a
+  /// frame whose pixel count or focal lengths do not fit its intrinsics.
   IntegrationStats integrate(const DepthImage& frame);
 
   /// Zero crossings along voxel edges inside region_W, in block-index order.
@@ -94,8 +95,9 @@ class TsdfVolume {
 
   /// nullptr when the voxel's block does not exist.
   const Voxel* voxel(const BlockIndex& g) const;
-  /// TSDF gradient at voxel g, unnormalised: central differences, one-sided
-  /// where a neighbour is unobserved, 0 along an axis with neither.
+  /// TSDF gradient at voxel g, unnormalised, in distance per voxel: central
+  /// differences, one-sided where a neighbour is unobserved, and a
+  /// least-squares fit over the 3x3x3 neighbourhood where an axis has neither.
   Vec3 gradient(const BlockIndex& g) const;
   /// Appends the zero crossings on the +x, +y, +z edges of block b's voxels.
   void extractBlock(const BlockIndex& b, const Aabb& region_W,

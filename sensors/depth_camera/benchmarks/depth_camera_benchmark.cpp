@@ -124,13 +124,14 @@ void cameraCapture(benchmark::State& state) {
                          benchmark::Counter::kIsRate);
 }
 
-/// The camera's rays for each view, in packet order, traced with nothing else around them.
+/// The camera's rays for each view, traced in the same 4x4 packets with nothing else around them.
 class RawEmbree {
  public:
   RawEmbree(const Scene& scene, const CameraIntrinsics& K, double max_range_m,
             const std::vector<Transform>& views)
       : device_(rtcNewDevice(nullptr)),
         scene_(rtcNewScene(device_)),
+        K_(K),
         max_range_(static_cast<float>(max_range_m)) {
     rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -157,22 +158,7 @@ class RawEmbree {
     tile_cols_ = (K.width + kTileSize - 1) / kTileSize;
     tile_rows_ = (K.height + kTileSize - 1) / kTileSize;
     for (const Transform& T_W_C : views) {
-      View view;
-      view.p_W = T_W_C.translation().cast<float>();
-      const std::size_t lanes = static_cast<std::size_t>(tile_cols_) * tile_rows_ * 16;
-      view.dir_W.resize(lanes, Eigen::Vector3f::UnitZ());
-      view.valid.resize(lanes, 0);
-      for (int v = 0; v < K.height; ++v) {
-        for (int u = 0; u < K.width; ++u) {
-          const Vec3 ray_C((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
-          const std::size_t packet =
-              static_cast<std::size_t>(v / kTileSize) * tile_cols_ + u / kTileSize;
-          const std::size_t lane = 16 * packet + (v % kTileSize) * kTileSize + u % kTileSize;
-          view.dir_W[lane] = (T_W_C.linear() * ray_C).cast<float>();
-          view.valid[lane] = -1;
-        }
-      }
-      views_.push_back(std::move(view));
+      views_.push_back({T_W_C.linear().cast<float>(), T_W_C.translation().cast<float>()});
     }
   }
   ~RawEmbree() {
@@ -195,44 +181,58 @@ class RawEmbree {
 
  private:
   struct View {
+    Eigen::Matrix3f R_W_C;
     Eigen::Vector3f p_W;
-    std::vector<Eigen::Vector3f> dir_W;
-    std::vector<int> valid;
   };
 
+  // Directions come from the pixel coordinates on the fly, with no per-pixel
+  // tables, so little but Embree touches memory; like the camera, only the
+  // fields Embree writes are reset per packet.
   void traceTileRows(const View& view, int row_begin, int row_end) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit16 packet;
+    for (int lane = 0; lane < 16; ++lane) {
+      packet.ray.org_x[lane] = view.p_W.x();
+      packet.ray.org_y[lane] = view.p_W.y();
+      packet.ray.org_z[lane] = view.p_W.z();
+      packet.ray.tnear[lane] = 0.0f;
+      packet.ray.time[lane] = 0.0f;
+      packet.ray.mask[lane] = 0xFFFFFFFFu;
+      packet.ray.id[lane] = static_cast<unsigned>(lane);
+      packet.ray.flags[lane] = 0;
+      packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    const auto inv_fx = static_cast<float>(1.0 / K_.fx);
+    const auto inv_fy = static_cast<float>(1.0 / K_.fy);
+    const auto cx = static_cast<float>(K_.cx);
+    const auto cy = static_cast<float>(K_.cy);
     alignas(64) int valid[16];
-    for (int packet_index = row_begin * tile_cols_; packet_index < row_end * tile_cols_;
-         ++packet_index) {
-      for (int lane = 0; lane < 16; ++lane) {
-        const std::size_t i = 16 * static_cast<std::size_t>(packet_index) + lane;
-        valid[lane] = view.valid[i];
-        packet.ray.org_x[lane] = view.p_W.x();
-        packet.ray.org_y[lane] = view.p_W.y();
-        packet.ray.org_z[lane] = view.p_W.z();
-        packet.ray.dir_x[lane] = view.dir_W[i].x();
-        packet.ray.dir_y[lane] = view.dir_W[i].y();
-        packet.ray.dir_z[lane] = view.dir_W[i].z();
-        packet.ray.tnear[lane] = 0.0f;
-        packet.ray.tfar[lane] = max_range_;
-        packet.ray.time[lane] = 0.0f;
-        packet.ray.mask[lane] = 0xFFFFFFFFu;
-        packet.ray.id[lane] = static_cast<unsigned>(lane);
-        packet.ray.flags[lane] = 0;
-        packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    for (int tile_v = row_begin; tile_v < row_end; ++tile_v) {
+      for (int tile_u = 0; tile_u < tile_cols_; ++tile_u) {
+        for (int lane = 0; lane < 16; ++lane) {
+          const int u = tile_u * kTileSize + lane % kTileSize;
+          const int v = tile_v * kTileSize + lane / kTileSize;
+          valid[lane] = (u < K_.width && v < K_.height) ? -1 : 0;
+          const Eigen::Vector3f dir_W =
+              view.R_W_C * Eigen::Vector3f((static_cast<float>(u) - cx) * inv_fx,
+                                           (static_cast<float>(v) - cy) * inv_fy, 1.0f);
+          packet.ray.dir_x[lane] = dir_W.x();
+          packet.ray.dir_y[lane] = dir_W.y();
+          packet.ray.dir_z[lane] = dir_W.z();
+          packet.ray.tfar[lane] = max_range_;
+          packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, scene_, &context, &packet);
+        benchmark::DoNotOptimize(packet.ray.tfar[0]);
       }
-      rtcIntersect16(valid, scene_, &context, &packet);
-      benchmark::DoNotOptimize(packet.ray.tfar[0]);
     }
   }
 
   RTCDevice device_;
   RTCScene scene_;
+  CameraIntrinsics K_;
   float max_range_;
   int tile_cols_ = 0;
   int tile_rows_ = 0;

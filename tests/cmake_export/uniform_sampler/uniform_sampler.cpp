@@ -15,8 +15,7 @@ using namespace surfscout;
 
 class UniformSampler final : public Sampler {
  public:
-  explicit UniformSampler(const ParamSet& params)
-      : attempts_(params.getInt("attempts_per_node")) {}
+  explicit UniformSampler(const ParamSet& params) : attempts_(params.getInt("attempts_per_node")) {}
 
   void setup(const CollisionChecker& checker, const Rng& rng) override {
     lifecycle_.requireNotSetUp("setup");
@@ -50,9 +49,9 @@ class UniformSampler final : public Sampler {
         }
       }
       if (!checker_->isSegmentFree(tree.nodes[nearest].q, q, request.unknown)) continue;
-      tree.nodes.push_back(TreeNode{q, static_cast<int>(nearest),
-                                    tree.nodes[nearest].path_length_m +
-                                        (q.p_W - tree.nodes[nearest].q.p_W).norm()});
+      tree.nodes.push_back(
+          TreeNode{q, static_cast<int>(nearest),
+                   tree.nodes[nearest].path_length_m + (q.p_W - tree.nodes[nearest].q.p_W).norm()});
     }
     tree.status = tree.nodes.size() > 1 ? SampleStatus::kOk : SampleStatus::kNoSample;
     if (tree.nodes.size() <= 1) tree.message = "no reachable free sample";

@@ -23,7 +23,7 @@ enum class UnknownPolicy;
 
 struct TreeNode {
   Pose4 q;
-  int parent = -1;          // index into nodes, -1 for the root
+  int parent = -1;           // index into nodes, -1 for the root
   double path_length_m = 0;  // along the tree from the root
 };
 

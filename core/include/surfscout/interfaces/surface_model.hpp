@@ -27,6 +27,9 @@ class SurfaceModel {
   virtual ~SurfaceModel() = default;
 
   virtual void setup(const Aabb& box_W) = 0;
+  /// Edge length of the model's cells (voxels), metres; valid after construction.
+  /// Analyses scale their own grids from it.
+  virtual double resolution() const = 0;
   virtual void integrate(const DepthImage& frame) = 0;
   /// Surface points inside region_W. Idempotent.
   virtual std::vector<SurfacePoint> extract(const Aabb& region_W) const = 0;

@@ -19,6 +19,7 @@ bool registerSuite(const Registry& registry, const PluginInfo& info);
 void registerSensorSuite(const Registry& registry, const PluginInfo& info);
 void registerVolumetricMapSuite(const Registry& registry, const PluginInfo& info);
 void registerSurfaceModelSuite(const Registry& registry, const PluginInfo& info);
+void registerSurfaceAnalyzerSuite(const Registry& registry, const PluginInfo& info);
 void registerCollisionCheckerSuite(const Registry& registry, const PluginInfo& info);
 void registerSamplerSuite(const Registry& registry, const PluginInfo& info);
 void registerPlannerSuite(const Registry& registry, const PluginInfo& info);

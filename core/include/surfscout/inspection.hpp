@@ -1,0 +1,284 @@
+#pragma once
+// Building blocks of the local inspection path (Song & Jo 2018, IV.D,
+// Algorithm 2), shared by the SBE and Online-INSP planners:
+//   surface part   clusterSurfacePoints -> sampleCoverRegion (dual sampling)
+//                  -> planSurfaceTour (GTSP)
+//   frontier part  dropCoveredFrontiers -> primalSampleCover (streaming set
+//                  cover) -> orderViews (TSP) -> shortenPath (Englot & Hover)
+// Everything goes through the core interfaces (VolumetricMap,
+// CollisionChecker, TourSolver, SensorModel); docs/inspection.md lists the
+// parameters and the approximations.
+//
+// Frames: W, metres, radians unless a name says _deg. Randomness: only from
+// the Rng passed in, so a seed fixes every result. Ownership: inputs are
+// borrowed for the call, except PathCost, which borrows its map and checker
+// for its lifetime. Thread safety: the free functions are reentrant as long
+// as the map and checker are not written meanwhile; PathCost is not thread safe.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "surfscout/interfaces/collision_checker.hpp"
+#include "surfscout/interfaces/surface_model.hpp"
+#include "surfscout/interfaces/tour_solver.hpp"
+#include "surfscout/interfaces/volumetric_map.hpp"
+#include "surfscout/random.hpp"
+#include "surfscout/sensor_model.hpp"
+#include "surfscout/types.hpp"
+
+namespace surfscout {
+
+// ---------------------------------------------------------------- visibility
+
+/// True when the straight line from_W -> to_W crosses no occupied cell of the
+/// map, marched at half the map resolution and stopping one cell short of
+/// to_W (the target's own cell, and the one in front of a surface point, may
+/// be occupied). Unknown cells do not block: the targets are often unobserved.
+bool lineOfSightFree(const VolumetricMap& map, const Vec3& from_W, const Vec3& to_W);
+
+/// True when target_W is inside the sensor frustum (SensorModel::inFrustum)
+/// from configuration q and in line of sight from the camera.
+bool seesPoint(const Pose4& q, const Vec3& target_W, const SensorModel& sensor,
+               const VolumetricMap& map);
+
+/// The yaw at which a robot whose body sits at p_W sees target_W on the
+/// vertical centre line of the image (camera-frame x = 0) and in front of the
+/// camera (z > 0), with the camera mounted at sensor.T_B_C. nullopt when no
+/// yaw achieves it (the target is right above or below, or inside the mount
+/// offset). The target need not be inside the frustum.
+std::optional<double> yawCentering(const Vec3& p_W, const Vec3& target_W,
+                                   const SensorModel& sensor);
+
+// ------------------------------------------------------- 1. greedy clusters
+
+struct ClusteringOptions {
+  double cluster_distance_m = 1.0;  // θ_clustdist: largest distance to the seed point
+  double cluster_angle_deg = 30.0;  // θ_clustangle: normals differ from the seed's by less
+  /// Clusters with fewer points are dropped ("tiny clusters"; the paper gives
+  /// no number). 5 points at the Poisson analyzer's 0.2 m spacing is a patch
+  /// of about 0.4 x 0.4 m.
+  int min_cluster_size = 5;
+};
+
+struct SurfaceCluster {
+  Vec3 p_W;                  // mean of the member points
+  Vec3 normal_W;             // normalised mean of the member normals
+  std::vector<int> members;  // indices into the clustered points, ascending
+};
+
+/// Greedy clustering of oriented points (IV.D step 1): take the unassigned
+/// points in an order shuffled by `rng`; each still unassigned one seeds a
+/// cluster that absorbs every unassigned point within cluster_distance_m of the
+/// seed whose normal is less than cluster_angle_deg from the seed's (no
+/// transitive growth). Every point ends in exactly one cluster; clusters below
+/// min_cluster_size are then dropped. Normals must be unit (the SurfacePoint
+/// contract). Neighbours come from a hash grid of cluster_distance_m cells.
+/// O(n) expected for bounded density. Throws std::invalid_argument for options
+/// out of range.
+std::vector<SurfaceCluster> clusterSurfacePoints(const std::vector<SurfacePoint>& points,
+                                                 const ClusteringOptions& options, Rng& rng);
+
+// ---------------------------------------------------------- 2. dual sampling
+
+struct DualSamplingOptions {
+  /// θ_min-inc: the angle between the cluster normal and the direction from
+  /// the point to the camera must be below this.
+  double min_incidence_deg = 60.0;
+  int samples_per_cluster = 10;   // accepted samples wanted per cluster
+  int max_attempts = 300;         // draws per cluster, accepted or not
+  double max_detour_ratio = 1.5;  // |q_curr q| + |q q_goal| <= ratio * |q_curr q_goal|
+};
+
+/// Uniform samples of the cover region of `cluster` (IV.D step 2): body
+/// positions drawn uniformly in volume in the cone of half-angle
+/// min_incidence_deg about the cluster normal, between the sensor's min and
+/// max range from the cluster point; the yaw is yawCentering's. A draw is kept
+/// when it lies in r_search_W, meets the detour bound, sees the point inside
+/// the frustum at an incidence below min_incidence_deg (both measured from the
+/// camera, not the body), is free (UnknownPolicy::kBlocked) and has a free line
+/// of sight. Stops at samples_per_cluster accepted or max_attempts draws.
+/// Empty when nothing is feasible: the caller drops the cluster.
+std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
+                                     const DualSamplingOptions& options, const VolumetricMap& map,
+                                     const CollisionChecker& checker, const SensorModel& sensor,
+                                     const Pose4& q_curr, const Pose4& q_goal,
+                                     const Aabb& r_search_W, Rng& rng);
+
+// ------------------------------------------------------------- path costs
+
+struct PathCostOptions {
+  /// The A* search is confined to the box around the two endpoints grown by
+  /// this much on every side; a detour that needs more is "unreachable".
+  double search_margin_m = 4.0;
+  /// Cells an A* search may expand before giving up (unreachable).
+  std::size_t max_expansions = 200000;
+};
+
+/// Travel cost between configurations registered with addNode(): the straight
+/// length when the segment is free (UnknownPolicy::kBlocked), otherwise the
+/// length of a 26-connected A* path through known-free finest map cells
+/// (free state and the checker's isFree with the robot's centre at the cell
+/// centre, yaw 0), shortened by string pulling; every segment of a returned
+/// path is verified with isSegmentFree. +infinity when no verified path is
+/// found in the bounded search. Yaw does not add to the cost. Results are
+/// cached per ordered pair (cost(i, j) and cost(j, i) are searched separately,
+/// as the yaws along them differ) and cell tests across pairs.
+///
+/// Ownership: map and checker are borrowed and must outlive this object. The
+/// caches assume the map does not change: build a new PathCost per planning
+/// round. Not thread safe.
+class PathCost {
+ public:
+  PathCost(const VolumetricMap& map, const CollisionChecker& checker,
+           const PathCostOptions& options = {});
+
+  /// Registers a configuration; returns its id (0, 1, 2, ... in call order).
+  int addNode(const Pose4& q);
+  int numNodes() const { return static_cast<int>(nodes_.size()); }
+  const Pose4& node(int id) const;
+  /// Metres from node `from` to node `to`; +infinity when unreachable.
+  double cost(int from, int to);
+  /// The waypoints to fly from `from` to `to`, both included: {q_from, q_to}
+  /// for a straight segment, with the A* corners between otherwise (they keep
+  /// q_from's yaw; the last segment turns to q_to's). Consecutive waypoints are
+  /// free straight segments. Empty when unreachable.
+  std::vector<Pose4> path(int from, int to);
+
+ private:
+  struct Edge {
+    double cost_m = 0;
+    std::vector<Pose4> corners;  // A* corners between the endpoints; none when straight
+  };
+  using Key = Eigen::Vector3i;
+
+  const Edge& edge(int from, int to);
+  Edge search(const Pose4& a, const Pose4& b);
+  bool cellFree(const Key& key, const Vec3& center_W);
+  Key keyOf(const Vec3& p_W) const;
+  std::uint64_t packKey(const Key& key) const;
+
+  const VolumetricMap& map_;
+  const CollisionChecker& checker_;
+  PathCostOptions options_;
+  std::vector<Pose4> nodes_;
+  std::unordered_map<std::uint64_t, Edge> edges_;
+  std::unordered_map<std::uint64_t, bool> free_cells_;
+  std::optional<Vec3> lattice_origin_W_;  // a cell centre: fixes the map's lattice
+};
+
+/// Cost used in tour problems for an unreachable pair, so that solvers work on
+/// finite numbers; a tour that still needs such an edge is reported kInvalid.
+inline constexpr double kUnreachableEdgeCostM = 1e6;
+
+// ------------------------------------------------------------------ tours
+
+struct InspectionTour {
+  TourStatus status = TourStatus::kInvalid;
+  std::string message;
+  /// The path to fly: first q_curr, last q_goal, A* detours expanded, so
+  /// consecutive waypoints are free straight segments. Empty when kInvalid.
+  std::vector<Pose4> waypoints;
+  /// The visited configurations in order, without q_curr and q_goal.
+  std::vector<Pose4> views;
+  /// views[k] is a configuration of input set view_sources[k] (a cluster's
+  /// sample set for planSurfaceTour, a view for orderViews).
+  std::vector<int> view_sources;
+  /// Input sets left out because none of their configurations has a path from
+  /// q_curr and a path to q_goal.
+  std::vector<int> dropped;
+  double cost_m = 0;  // length of `waypoints`
+};
+
+/// IV.D step 3: the GTSP visiting one sample of each cluster's set, from
+/// q_curr (fixed start) to q_goal (fixed end), costs from `path_cost` (which
+/// gets every configuration as a node). Samples with no path from q_curr or
+/// to q_goal are removed first; a set left empty is reported in `dropped`.
+/// The solver must accept clusters (e.g. gtsp_two_opt). kInvalid (with a
+/// message) when q_goal is unreachable or the solver fails.
+InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
+                               const std::vector<std::vector<Pose4>>& samples_per_cluster,
+                               TourSolver& solver, PathCost& path_cost, double budget_s);
+
+/// IV.D step 5 ordering: the open TSP path through every view from q_curr to
+/// q_goal (both fixed), costs from `path_cost`. Views with no path from
+/// q_curr or to q_goal are dropped. A plain TSP, so any TourSolver works.
+InspectionTour orderViews(const Pose4& q_curr, const Pose4& q_goal, const std::vector<Pose4>& views,
+                          TourSolver& solver, PathCost& path_cost, double budget_s);
+
+// ----------------------------------------------------------- frontier part
+
+/// IV.D step 4: the frontier points not seen (seesPoint) from any of `views`.
+std::vector<Vec3> dropCoveredFrontiers(const std::vector<Vec3>& frontiers_W,
+                                       const std::vector<Pose4>& views, const SensorModel& sensor,
+                                       const VolumetricMap& map);
+
+/// The streaming set cover of primalSampleCover (Online-INSP), over elements
+/// 0..n-1 and sets offered one at a time: every covered element has an owner,
+/// the chosen set that covered it last. An offered set is chosen when it
+/// covers an uncovered element, or when it covers every element owned by at
+/// least two chosen sets (it replaces them with one); a chosen set takes
+/// ownership of all its elements, and chosen sets left owning nothing drop out
+/// of the cover. Not thread safe.
+class StreamingSetCover {
+ public:
+  explicit StreamingSetCover(int num_elements);
+
+  /// Offers the set `elements` (ids in [0, n), no repeats); true when chosen.
+  /// Throws std::out_of_range for an unknown id.
+  bool offer(const std::vector<int>& elements);
+  bool covered(int element) const { return owner_.at(element) >= 0; }
+  int numUncovered() const { return uncovered_; }
+  /// The sets in the cover, as offer numbers (0 = the first offer), ascending.
+  std::vector<int> cover() const;
+
+ private:
+  std::vector<int> owner_;    // per element: the offer number of its owner, -1 when uncovered
+  std::map<int, int> owned_;  // per chosen set (offer number): elements it owns
+  int offers_ = 0;
+  int uncovered_ = 0;
+};
+
+struct PrimalSamplingOptions {
+  double sample_distance_m = 1.5;  // d_sample: largest distance of a sample from the path
+  int max_samples = 400;           // configurations drawn, feasible or not
+  /// Chance that a sample's yaw centres the nearest uncovered frontier point
+  /// (yawCentering) instead of being uniform.
+  double facing_probability = 0.5;
+};
+
+/// IV.D step 5, primal sampling with a streaming set cover (Online-INSP):
+/// draws configurations within sample_distance_m of `path` (a point uniform
+/// along the path's length, plus an offset uniform in the ball of that
+/// radius), keeps the free ones (UnknownPolicy::kBlocked) inside r_search_W,
+/// and offers the frontier points each sees (seesPoint) to a StreamingSetCover.
+/// The sampling domain shrinks as the cover grows: only path segments within
+/// reach (max range + d_sample + camera offset) of a still-uncovered point are
+/// sampled. Points out of reach of the whole path cannot be covered and are
+/// ignored. Stops when every reachable point is covered or after max_samples
+/// draws. Returns the chosen samples in the order they were chosen. `path`
+/// must not be empty.
+std::vector<Pose4> primalSampleCover(const std::vector<Vec3>& frontiers_W,
+                                     const std::vector<Pose4>& path,
+                                     const PrimalSamplingOptions& options, const VolumetricMap& map,
+                                     const CollisionChecker& checker, const SensorModel& sensor,
+                                     const Aabb& r_search_W, Rng& rng);
+
+/// Englot & Hover's shortening heuristic: with the first and last waypoints
+/// fixed, for each waypoint i in turn take the farthest later waypoint j > i + 1
+/// such that the straight segment i -> j is free (UnknownPolicy::kBlocked) and
+/// the path without the waypoints between still satisfies `keeps_coverage`, and
+/// cut them out (j = i + 2 drops one waypoint); repeat the pass until it
+/// changes nothing. The length never grows and the result stays flyable when
+/// the input was.
+std::vector<Pose4> shortenPath(const std::vector<Pose4>& path,
+                               const std::function<bool(const std::vector<Pose4>&)>& keeps_coverage,
+                               const CollisionChecker& checker);
+
+}  // namespace surfscout

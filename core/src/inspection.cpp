@@ -1,0 +1,693 @@
+#include "surfscout/inspection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <queue>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace surfscout {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double degToRad(double deg) { return deg * std::numbers::pi / 180.0; }
+
+void require(bool ok, const std::string& key, double value, const std::string& rule) {
+  if (ok) return;
+  std::ostringstream message;
+  message << key << " = " << value << ": " << rule;
+  throw std::invalid_argument(message.str());
+}
+
+/// 21 bits per axis; distant cells may share a key, so users compare positions too.
+std::uint64_t packCell(std::int64_t x, std::int64_t y, std::int64_t z) {
+  constexpr std::uint64_t kMask = (std::uint64_t{1} << 21) - 1;
+  return ((static_cast<std::uint64_t>(x) & kMask) << 42) |
+         ((static_cast<std::uint64_t>(y) & kMask) << 21) | (static_cast<std::uint64_t>(z) & kMask);
+}
+
+/// Two unit vectors completing `n` (unit) to an orthonormal basis.
+std::pair<Vec3, Vec3> basisAround(const Vec3& n) {
+  const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = n.cross(helper).normalized();
+  return {e1, n.cross(e1)};
+}
+
+double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+/// Shared by planSurfaceTour (one set per cluster, GTSP) and orderViews (one
+/// set per view, plain TSP so TSP-only solvers work too).
+InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
+                         const std::vector<std::vector<Pose4>>& sets, bool clustered,
+                         TourSolver& solver, PathCost& path_cost, double budget_s) {
+  InspectionTour tour;
+  // Problem nodes: 0 = q_curr, 1 = q_goal, then the kept configurations.
+  std::vector<int> ids{path_cost.addNode(q_curr), path_cost.addNode(q_goal)};
+  std::vector<int> source{-1, -1};
+  std::vector<std::vector<int>> clusters{{0}, {1}};
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    std::vector<int> kept;
+    for (const Pose4& q : sets[k]) {
+      const int id = path_cost.addNode(q);
+      if (!std::isfinite(path_cost.cost(ids[0], id)) || !std::isfinite(path_cost.cost(id, ids[1])))
+        continue;
+      kept.push_back(static_cast<int>(ids.size()));
+      ids.push_back(id);
+      source.push_back(static_cast<int>(k));
+    }
+    if (kept.empty()) {
+      tour.dropped.push_back(static_cast<int>(k));
+    } else {
+      clusters.push_back(std::move(kept));
+    }
+  }
+
+  TourProblem problem;
+  problem.num_nodes = static_cast<int>(ids.size());
+  problem.cost = [&path_cost, &ids](int a, int b) {
+    const double c = path_cost.cost(ids[a], ids[b]);
+    return std::isfinite(c) ? c : kUnreachableEdgeCostM;
+  };
+  if (clustered) problem.clusters = std::move(clusters);
+  problem.start = 0;
+  problem.end = 1;
+  const TourResult result = solver.solve(problem, budget_s);
+  if (result.status == TourStatus::kInvalid) {
+    tour.message = "tour solver: " + result.message;
+    return tour;
+  }
+
+  tour.waypoints.push_back(q_curr);
+  for (std::size_t k = 1; k < result.order.size(); ++k) {
+    const int from = ids[result.order[k - 1]];
+    const int to = ids[result.order[k]];
+    const std::vector<Pose4> leg = path_cost.path(from, to);
+    if (leg.empty()) {
+      tour.waypoints.clear();
+      tour.views.clear();
+      tour.view_sources.clear();
+      tour.message = "the best tour needs a leg with no path, from node " + std::to_string(from) +
+                     " to node " + std::to_string(to) + " of the path cost";
+      tour.cost_m = 0;
+      return tour;
+    }
+    tour.waypoints.insert(tour.waypoints.end(), leg.begin() + 1, leg.end());
+    tour.cost_m += path_cost.cost(from, to);
+    if (k + 1 < result.order.size()) {
+      tour.views.push_back(path_cost.node(to));
+      tour.view_sources.push_back(source[result.order[k]]);
+    }
+  }
+  tour.status = result.status;
+  tour.message = result.message;
+  return tour;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- visibility
+
+bool lineOfSightFree(const VolumetricMap& map, const Vec3& from_W, const Vec3& to_W) {
+  const Vec3 delta = to_W - from_W;
+  const double length = delta.norm();
+  const double resolution = map.resolution();
+  const double stop = length - resolution;
+  if (stop <= 0) return true;
+  const int steps = static_cast<int>(std::ceil(stop / (0.5 * resolution)));
+  for (int i = 0; i <= steps; ++i) {
+    const double t = stop * i / steps;
+    if (map.state(from_W + delta * (t / length)) == CellState::kOccupied) return false;
+  }
+  return true;
+}
+
+bool seesPoint(const Pose4& q, const Vec3& target_W, const SensorModel& sensor,
+               const VolumetricMap& map) {
+  const Transform T_W_C = q.transform() * sensor.T_B_C;
+  return sensor.inFrustum(T_W_C.inverse() * target_W) &&
+         lineOfSightFree(map, T_W_C.translation(), target_W);
+}
+
+std::optional<double> yawCentering(const Vec3& p_W, const Vec3& target_W,
+                                   const SensorModel& sensor) {
+  // With d = target - p and R = Rz(yaw), the camera-frame x of the target is
+  // u_B . (R^T d - t_B) = (R u_B) . d - u_B . t_B, where u_B is the camera's x
+  // axis in the body. Only the horizontal part of R u_B turns with the yaw:
+  // |u_h| |d_h| cos(yaw + angle(u_h) - angle(d_h)) = u_B . t_B - u_z d_z.
+  const Eigen::Matrix3d R_B_C = sensor.T_B_C.linear();
+  const Vec3 u_B = R_B_C.col(0);
+  const Vec3 w_B = R_B_C.col(2);
+  const Vec3 t_B = sensor.T_B_C.translation();
+  const Vec3 d = target_W - p_W;
+  const double scale = std::hypot(u_B.x(), u_B.y()) * std::hypot(d.x(), d.y());
+  if (scale < 1e-12) return std::nullopt;
+  const double c = (u_B.dot(t_B) - u_B.z() * d.z()) / scale;
+  if (std::abs(c) > 1) return std::nullopt;
+  const double base = std::atan2(d.y(), d.x()) - std::atan2(u_B.y(), u_B.x());
+  std::optional<double> best;
+  double best_depth = 0;
+  for (double sign : {1.0, -1.0}) {
+    const double yaw = wrapAngle(base + sign * std::acos(c));
+    const Vec3 d_B = Eigen::AngleAxisd(-yaw, Vec3::UnitZ()) * d;
+    const double depth = w_B.dot(d_B - t_B);
+    if (depth > best_depth) {
+      best_depth = depth;
+      best = yaw;
+    }
+  }
+  return best;
+}
+
+// ------------------------------------------------------- 1. greedy clusters
+
+std::vector<SurfaceCluster> clusterSurfacePoints(const std::vector<SurfacePoint>& points,
+                                                 const ClusteringOptions& options, Rng& rng) {
+  require(options.cluster_distance_m > 0 && std::isfinite(options.cluster_distance_m),
+          "ClusteringOptions::cluster_distance_m", options.cluster_distance_m,
+          "must be a positive finite length");
+  require(options.cluster_angle_deg > 0 && options.cluster_angle_deg <= 180,
+          "ClusteringOptions::cluster_angle_deg", options.cluster_angle_deg,
+          "must lie in (0, 180]");
+  require(options.min_cluster_size >= 1, "ClusteringOptions::min_cluster_size",
+          options.min_cluster_size, "must be at least 1");
+  const double radius = options.cluster_distance_m;
+  const double min_cos = std::cos(degToRad(options.cluster_angle_deg));
+  const auto cellOf = [radius](const Vec3& p) -> Eigen::Matrix<std::int64_t, 3, 1> {
+    return (p / radius).array().floor().cast<std::int64_t>();
+  };
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto c = cellOf(points[i].p_W);
+    grid[packCell(c.x(), c.y(), c.z())].push_back(static_cast<int>(i));
+  }
+
+  std::vector<int> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.index(i)]);
+
+  std::vector<bool> assigned(points.size(), false);
+  std::vector<SurfaceCluster> clusters;
+  for (int seed : order) {
+    if (assigned[seed]) continue;
+    const SurfacePoint& s = points[seed];
+    const auto c = cellOf(s.p_W);
+    std::vector<int> members;
+    for (std::int64_t dz = -1; dz <= 1; ++dz) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const auto it = grid.find(packCell(c.x() + dx, c.y() + dy, c.z() + dz));
+          if (it == grid.end()) continue;
+          for (int i : it->second) {
+            if (assigned[i] || (points[i].p_W - s.p_W).norm() > radius ||
+                points[i].normal_W.dot(s.normal_W) <= min_cos) {
+              continue;
+            }
+            assigned[i] = true;
+            members.push_back(i);
+          }
+        }
+      }
+    }
+    if (static_cast<int>(members.size()) < options.min_cluster_size) continue;
+    std::sort(members.begin(), members.end());
+    SurfaceCluster cluster;
+    cluster.p_W = Vec3::Zero();
+    cluster.normal_W = Vec3::Zero();
+    for (int i : members) {
+      cluster.p_W += points[i].p_W;
+      cluster.normal_W += points[i].normal_W;
+    }
+    cluster.p_W /= static_cast<double>(members.size());
+    // The sum only vanishes when the angle admits opposite normals; the seed's
+    // normal stands in then.
+    cluster.normal_W = cluster.normal_W.norm() > 0 ? cluster.normal_W.normalized() : s.normal_W;
+    cluster.members = std::move(members);
+    clusters.push_back(std::move(cluster));
+  }
+  return clusters;
+}
+
+// ---------------------------------------------------------- 2. dual sampling
+
+std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
+                                     const DualSamplingOptions& options, const VolumetricMap& map,
+                                     const CollisionChecker& checker, const SensorModel& sensor,
+                                     const Pose4& q_curr, const Pose4& q_goal,
+                                     const Aabb& r_search_W, Rng& rng) {
+  require(options.min_incidence_deg > 0 && options.min_incidence_deg <= 90,
+          "DualSamplingOptions::min_incidence_deg", options.min_incidence_deg,
+          "must lie in (0, 90]");
+  require(options.samples_per_cluster >= 1, "DualSamplingOptions::samples_per_cluster",
+          options.samples_per_cluster, "must be at least 1");
+  require(options.max_attempts >= 0, "DualSamplingOptions::max_attempts", options.max_attempts,
+          "must be non-negative");
+  require(options.max_detour_ratio >= 1, "DualSamplingOptions::max_detour_ratio",
+          options.max_detour_ratio, "must be at least 1");
+  const double cos_incidence = std::cos(degToRad(options.min_incidence_deg));
+  const Vec3 n = cluster.normal_W.normalized();
+  const auto [e1, e2] = basisAround(n);
+  const double r0_3 = std::pow(sensor.min_range_m, 3);
+  const double r1_3 = std::pow(sensor.max_range_m, 3);
+  const double detour_budget_m = options.max_detour_ratio * (q_goal.p_W - q_curr.p_W).norm();
+
+  std::vector<Pose4> samples;
+  for (int attempt = 0; attempt < options.max_attempts &&
+                        static_cast<int>(samples.size()) < options.samples_per_cluster;
+       ++attempt) {
+    // Uniform in volume over the cone shell: cos(angle) uniform on the cap,
+    // radius with density r^2.
+    const double cos_a = rng.uniform(cos_incidence, 1.0);
+    const double sin_a = std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
+    const double phi = rng.uniform(0.0, 2 * std::numbers::pi);
+    const double r = std::cbrt(rng.uniform(r0_3, r1_3));
+    const Vec3 dir = cos_a * n + sin_a * (std::cos(phi) * e1 + std::sin(phi) * e2);
+    const Vec3 p_W = cluster.p_W + r * dir;
+
+    if (!r_search_W.contains(p_W)) continue;
+    if ((p_W - q_curr.p_W).norm() + (q_goal.p_W - p_W).norm() > detour_budget_m) continue;
+    const std::optional<double> yaw = yawCentering(p_W, cluster.p_W, sensor);
+    if (!yaw) continue;
+    const Pose4 q{p_W, *yaw};
+    const Transform T_W_C = q.transform() * sensor.T_B_C;
+    if (!sensor.inFrustum(T_W_C.inverse() * cluster.p_W)) continue;
+    const Vec3 camera_W = T_W_C.translation();
+    if ((camera_W - cluster.p_W).normalized().dot(n) <= cos_incidence) continue;
+    if (!checker.isFree(q, UnknownPolicy::kBlocked)) continue;
+    if (!lineOfSightFree(map, camera_W, cluster.p_W)) continue;
+    samples.push_back(q);
+  }
+  return samples;
+}
+
+// ------------------------------------------------------------- path costs
+
+PathCost::PathCost(const VolumetricMap& map, const CollisionChecker& checker,
+                   const PathCostOptions& options)
+    : map_(map), checker_(checker), options_(options) {
+  require(options.search_margin_m >= 0 && std::isfinite(options.search_margin_m),
+          "PathCostOptions::search_margin_m", options.search_margin_m,
+          "must be a non-negative finite length");
+  require(options.max_expansions > 0, "PathCostOptions::max_expansions",
+          static_cast<double>(options.max_expansions), "must be positive");
+}
+
+int PathCost::addNode(const Pose4& q) {
+  nodes_.push_back(q);
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+const Pose4& PathCost::node(int id) const {
+  if (id < 0 || id >= numNodes()) {
+    throw std::out_of_range("PathCost: node id " + std::to_string(id) + " is not in [0, " +
+                            std::to_string(numNodes()) + ")");
+  }
+  return nodes_[id];
+}
+
+double PathCost::cost(int from, int to) { return edge(from, to).cost_m; }
+
+std::vector<Pose4> PathCost::path(int from, int to) {
+  const Edge& e = edge(from, to);
+  if (!std::isfinite(e.cost_m)) return {};
+  std::vector<Pose4> waypoints{node(from)};
+  waypoints.insert(waypoints.end(), e.corners.begin(), e.corners.end());
+  waypoints.push_back(node(to));
+  return waypoints;
+}
+
+const PathCost::Edge& PathCost::edge(int from, int to) {
+  const Pose4& a = node(from);
+  const Pose4& b = node(to);
+  const std::uint64_t key =
+      (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint32_t>(to);
+  if (auto it = edges_.find(key); it != edges_.end()) return it->second;
+  Edge e;
+  if (from == to) {
+    e.cost_m = 0;
+  } else if (checker_.isSegmentFree(a, b, UnknownPolicy::kBlocked)) {
+    e.cost_m = (b.p_W - a.p_W).norm();
+  } else {
+    e = search(a, b);
+  }
+  return edges_.emplace(key, std::move(e)).first->second;
+}
+
+PathCost::Key PathCost::keyOf(const Vec3& p_W) const {
+  return ((p_W - *lattice_origin_W_) / map_.resolution()).array().round().cast<int>();
+}
+
+std::uint64_t PathCost::packKey(const Key& key) const {
+  return packCell(key.x(), key.y(), key.z());
+}
+
+bool PathCost::cellFree(const Key& key, const Vec3& center_W) {
+  const std::uint64_t packed = packKey(key);
+  if (auto it = free_cells_.find(packed); it != free_cells_.end()) return it->second;
+  const bool free = checker_.isFree(Pose4{center_W, 0.0}, UnknownPolicy::kBlocked);
+  free_cells_.emplace(packed, free);
+  return free;
+}
+
+PathCost::Edge PathCost::search(const Pose4& a, const Pose4& b) {
+  Edge unreachable;
+  unreachable.cost_m = kInf;
+  const double resolution = map_.resolution();
+  const Vec3 margin = Vec3::Constant(options_.search_margin_m);
+  const std::vector<MapCell> cells =
+      map_.cells(Aabb{a.p_W.cwiseMin(b.p_W) - margin, a.p_W.cwiseMax(b.p_W) + margin});
+  if (cells.empty()) return unreachable;
+  if (!lattice_origin_W_) lattice_origin_W_ = cells.front().center_W;
+
+  // A dense local grid over the returned cells; cells the map left out (outside
+  // its box) stay blocked.
+  Key lo = keyOf(cells.front().center_W);
+  Key hi = lo;
+  for (const MapCell& cell : cells) {
+    const Key k = keyOf(cell.center_W);
+    lo = lo.cwiseMin(k);
+    hi = hi.cwiseMax(k);
+  }
+  const Key dims = hi - lo + Key::Ones();
+  const auto local = [&](const Key& k) {
+    const Key i = k - lo;
+    return (static_cast<std::size_t>(i.z()) * dims.y() + i.y()) * dims.x() + i.x();
+  };
+  const auto insideGrid = [&](const Key& k) {
+    return (k.array() >= lo.array()).all() && (k.array() <= hi.array()).all();
+  };
+  const std::size_t size = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
+  // 0: blocked, 1: known free but the robot not tested yet, 2: passable.
+  std::vector<std::uint8_t> status(size, 0);
+  for (const MapCell& cell : cells) {
+    if (cell.state == CellState::kFree) status[local(keyOf(cell.center_W))] = 1;
+  }
+  const Key start = keyOf(a.p_W);
+  const Key goal = keyOf(b.p_W);
+  if (!insideGrid(start) || !insideGrid(goal)) return unreachable;
+  // The endpoints are where the robot is or will be; the segment checks below
+  // decide whether leaving and reaching them is possible.
+  status[local(start)] = 2;
+  status[local(goal)] = 2;
+  const auto centerOf = [&](const Key& k) -> Vec3 {
+    return *lattice_origin_W_ + k.cast<double>() * resolution;
+  };
+  const auto passable = [&](const Key& k) {
+    if (!insideGrid(k)) return false;
+    std::uint8_t& s = status[local(k)];
+    if (s == 1) s = cellFree(k, centerOf(k)) ? 2 : 0;
+    return s == 2;
+  };
+  // A diagonal move needs every cell of the cube it crosses, so it never cuts
+  // an obstacle's corner.
+  const auto movePassable = [&](const Key& from, const Key& step) {
+    for (int mask = 1; mask < 8; ++mask) {
+      Key partial = Key::Zero();
+      bool valid = true;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (mask & (1 << axis)) {
+          if (step[axis] == 0) valid = false;
+          partial[axis] = step[axis];
+        }
+      }
+      if (valid && !passable(from + partial)) return false;
+    }
+    return true;
+  };
+
+  std::vector<double> g(size, kInf);
+  std::vector<std::int64_t> parent(size, -1);
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  const Vec3 goal_W = centerOf(goal);
+  const auto heuristic = [&](const Key& k) { return (centerOf(k) - goal_W).norm(); };
+  const auto keyAt = [&](std::size_t index) -> Key {
+    const auto i = static_cast<int>(index);
+    return Key(i % dims.x(), (i / dims.x()) % dims.y(), i / (dims.x() * dims.y())) + lo;
+  };
+  g[local(start)] = 0;
+  open.emplace(heuristic(start), local(start));
+  std::size_t expansions = 0;
+  bool found = false;
+  while (!open.empty() && expansions < options_.max_expansions) {
+    const auto [f, index] = open.top();
+    open.pop();
+    const Key k = keyAt(index);
+    if (f > g[index] + heuristic(k) + 1e-9) continue;  // stale entry
+    if (k == goal) {
+      found = true;
+      break;
+    }
+    ++expansions;
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Key step(dx, dy, dz);
+          if (step == Key::Zero() || !movePassable(k, step)) continue;
+          const Key next = k + step;
+          const std::size_t n = local(next);
+          const double through = g[index] + resolution * std::sqrt(step.squaredNorm());
+          if (through < g[n]) {
+            g[n] = through;
+            parent[n] = static_cast<std::int64_t>(index);
+            open.emplace(through + heuristic(next), n);
+          }
+        }
+      }
+    }
+  }
+  if (!found) return unreachable;
+
+  // Cell centres strictly between the endpoint cells, in flying order. They
+  // keep the start's yaw; the last segment turns to the goal's.
+  std::vector<Pose4> raw{a};
+  std::vector<Vec3> centers;
+  for (std::int64_t at = parent[local(goal)];
+       at >= 0 && static_cast<std::size_t>(at) != local(start); at = parent[at]) {
+    centers.push_back(centerOf(keyAt(static_cast<std::size_t>(at))));
+  }
+  std::reverse(centers.begin(), centers.end());
+  for (const Vec3& c : centers) raw.push_back(Pose4{c, a.yaw_rad});
+  raw.push_back(b);
+
+  // String pulling: from each kept waypoint jump to the farthest next one the
+  // checker lets through, which also verifies every flown segment.
+  Edge e;
+  e.cost_m = 0;
+  std::size_t i = 0;
+  const std::size_t last = raw.size() - 1;
+  while (i < last) {
+    std::size_t j = i + 1;
+    if (!checker_.isSegmentFree(raw[i], raw[j], UnknownPolicy::kBlocked)) return unreachable;
+    while (j < last && checker_.isSegmentFree(raw[i], raw[j + 1], UnknownPolicy::kBlocked)) ++j;
+    e.cost_m += (raw[j].p_W - raw[i].p_W).norm();
+    if (j != last) e.corners.push_back(raw[j]);
+    i = j;
+  }
+  return e;
+}
+
+// ------------------------------------------------------------------ tours
+
+InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
+                               const std::vector<std::vector<Pose4>>& samples_per_cluster,
+                               TourSolver& solver, PathCost& path_cost, double budget_s) {
+  return solveTour(q_curr, q_goal, samples_per_cluster, true, solver, path_cost, budget_s);
+}
+
+InspectionTour orderViews(const Pose4& q_curr, const Pose4& q_goal, const std::vector<Pose4>& views,
+                          TourSolver& solver, PathCost& path_cost, double budget_s) {
+  std::vector<std::vector<Pose4>> sets;
+  sets.reserve(views.size());
+  for (const Pose4& q : views) sets.push_back({q});
+  return solveTour(q_curr, q_goal, sets, false, solver, path_cost, budget_s);
+}
+
+// ----------------------------------------------------------- frontier part
+
+std::vector<Vec3> dropCoveredFrontiers(const std::vector<Vec3>& frontiers_W,
+                                       const std::vector<Pose4>& views, const SensorModel& sensor,
+                                       const VolumetricMap& map) {
+  std::vector<Vec3> remaining;
+  for (const Vec3& x : frontiers_W) {
+    const bool seen = std::any_of(views.begin(), views.end(),
+                                  [&](const Pose4& q) { return seesPoint(q, x, sensor, map); });
+    if (!seen) remaining.push_back(x);
+  }
+  return remaining;
+}
+
+StreamingSetCover::StreamingSetCover(int num_elements) {
+  if (num_elements < 0) {
+    throw std::invalid_argument(
+        "StreamingSetCover: num_elements = " + std::to_string(num_elements) + " is negative");
+  }
+  owner_.assign(static_cast<std::size_t>(num_elements), -1);
+  uncovered_ = num_elements;
+}
+
+bool StreamingSetCover::offer(const std::vector<int>& elements) {
+  const int id = offers_++;
+  int fresh = 0;
+  std::map<int, int> hits;  // chosen set -> how many of its elements this one has
+  for (int e : elements) {
+    const int owner = owner_.at(static_cast<std::size_t>(e));
+    if (owner < 0) {
+      ++fresh;
+    } else {
+      ++hits[owner];
+    }
+  }
+  int emptied = 0;
+  for (const auto& [set, count] : hits) emptied += count == owned_.at(set) ? 1 : 0;
+  if (fresh == 0 && emptied < 2) return false;
+  for (int e : elements) {
+    int& owner = owner_[static_cast<std::size_t>(e)];
+    if (owner >= 0 && --owned_.at(owner) == 0) owned_.erase(owner);
+    owner = id;
+  }
+  owned_[id] = static_cast<int>(elements.size());
+  uncovered_ -= fresh;
+  return true;
+}
+
+std::vector<int> StreamingSetCover::cover() const {
+  std::vector<int> sets;
+  for (const auto& [set, count] : owned_) sets.push_back(set);
+  return sets;
+}
+
+std::vector<Pose4> primalSampleCover(const std::vector<Vec3>& frontiers_W,
+                                     const std::vector<Pose4>& path,
+                                     const PrimalSamplingOptions& options, const VolumetricMap& map,
+                                     const CollisionChecker& checker, const SensorModel& sensor,
+                                     const Aabb& r_search_W, Rng& rng) {
+  require(options.sample_distance_m >= 0 && std::isfinite(options.sample_distance_m),
+          "PrimalSamplingOptions::sample_distance_m", options.sample_distance_m,
+          "must be a non-negative finite length");
+  require(options.max_samples >= 0, "PrimalSamplingOptions::max_samples", options.max_samples,
+          "must be non-negative");
+  require(options.facing_probability >= 0 && options.facing_probability <= 1,
+          "PrimalSamplingOptions::facing_probability", options.facing_probability,
+          "must lie in [0, 1]");
+  if (path.empty()) throw std::invalid_argument("primalSampleCover: the path is empty");
+
+  // Segments of the path; a one-pose path is one degenerate segment.
+  std::vector<std::pair<Vec3, Vec3>> segments;
+  for (std::size_t k = 1; k < path.size(); ++k) segments.emplace_back(path[k - 1].p_W, path[k].p_W);
+  if (segments.empty()) segments.emplace_back(path.front().p_W, path.front().p_W);
+  const double reach_m =
+      sensor.max_range_m + options.sample_distance_m + sensor.T_B_C.translation().norm();
+
+  // Candidates: the frontier points some sample could see; near[t] lists the
+  // segments within reach of candidate t.
+  std::vector<Vec3> targets;
+  std::vector<std::vector<int>> near;
+  std::vector<int> uncovered_near(segments.size(), 0);
+  for (const Vec3& x : frontiers_W) {
+    std::vector<int> close;
+    for (std::size_t s = 0; s < segments.size(); ++s) {
+      if (distanceToSegment(x, segments[s].first, segments[s].second) <= reach_m) {
+        close.push_back(static_cast<int>(s));
+      }
+    }
+    if (close.empty()) continue;
+    for (int s : close) ++uncovered_near[s];
+    targets.push_back(x);
+    near.push_back(std::move(close));
+  }
+
+  StreamingSetCover cover(static_cast<int>(targets.size()));
+  std::vector<Pose4> offered;
+  for (int draw = 0; draw < options.max_samples && cover.numUncovered() > 0; ++draw) {
+    // The domain: segments still within reach of an uncovered point, by length
+    // (uniformly when they are all degenerate).
+    std::vector<std::size_t> active;
+    std::vector<double> cumulative;
+    double total = 0;
+    for (std::size_t s = 0; s < segments.size(); ++s) {
+      if (uncovered_near[s] == 0) continue;
+      total += (segments[s].second - segments[s].first).norm();
+      active.push_back(s);
+      cumulative.push_back(total);
+    }
+    std::size_t segment;
+    if (total > 0) {
+      const auto it =
+          std::upper_bound(cumulative.begin(), cumulative.end(), rng.uniform(0.0, total));
+      segment = active[std::min<std::size_t>(it - cumulative.begin(), active.size() - 1)];
+    } else {
+      segment = active[rng.index(active.size())];
+    }
+    const auto& [a, b] = segments[segment];
+    Vec3 offset(rng.normal(), rng.normal(), rng.normal());
+    offset = offset.norm() > 0 ? offset.normalized() : Vec3::UnitX();
+    const Vec3 p_W =
+        a + rng.uniform() * (b - a) + options.sample_distance_m * std::cbrt(rng.uniform()) * offset;
+
+    std::optional<double> yaw;
+    if (rng.uniform() < options.facing_probability) {
+      double best = kInf;
+      std::size_t nearest = 0;
+      for (std::size_t t = 0; t < targets.size(); ++t) {
+        const double d = (targets[t] - p_W).squaredNorm();
+        if (!cover.covered(static_cast<int>(t)) && d < best) {
+          best = d;
+          nearest = t;
+        }
+      }
+      yaw = yawCentering(p_W, targets[nearest], sensor);
+    }
+    const Pose4 q{p_W, yaw ? *yaw : wrapAngle(rng.uniform(-std::numbers::pi, std::numbers::pi))};
+    if (!r_search_W.contains(p_W) || !checker.isFree(q, UnknownPolicy::kBlocked)) continue;
+
+    std::vector<int> sees;
+    std::vector<int> fresh;
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      if (!seesPoint(q, targets[t], sensor, map)) continue;
+      sees.push_back(static_cast<int>(t));
+      if (!cover.covered(static_cast<int>(t))) fresh.push_back(static_cast<int>(t));
+    }
+    if (sees.empty()) continue;
+    offered.push_back(q);
+    if (!cover.offer(sees)) continue;
+    for (int t : fresh) {
+      for (int s : near[t]) --uncovered_near[s];
+    }
+  }
+  std::vector<Pose4> views;
+  for (int k : cover.cover()) views.push_back(offered[k]);
+  return views;
+}
+
+std::vector<Pose4> shortenPath(const std::vector<Pose4>& path,
+                               const std::function<bool(const std::vector<Pose4>&)>& keeps_coverage,
+                               const CollisionChecker& checker) {
+  std::vector<Pose4> result = path;
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (std::size_t i = 0; i + 2 < result.size(); ++i) {
+      for (std::size_t j = result.size() - 1; j >= i + 2; --j) {
+        if (!checker.isSegmentFree(result[i], result[j], UnknownPolicy::kBlocked)) continue;
+        std::vector<Pose4> candidate(result.begin(), result.begin() + static_cast<long>(i) + 1);
+        candidate.insert(candidate.end(), result.begin() + static_cast<long>(j), result.end());
+        if (!keeps_coverage(candidate)) continue;
+        result = std::move(candidate);
+        changed = true;
+        break;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace surfscout

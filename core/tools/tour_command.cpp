@@ -1,0 +1,62 @@
+#include "tour_command.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <iostream>
+
+#include "surfscout/config.hpp"
+#include "surfscout/interfaces/tour_solver.hpp"
+#include "surfscout/plugin_host.hpp"
+#include "surfscout/tour.hpp"
+
+namespace surfscout {
+
+int runTourCommand(const std::string& solver, const std::string& file, std::uint64_t seed,
+                   double budget_s) {
+  constexpr int kExitBadInput = 2;
+  try {
+    PluginHost host;
+    host.loadDefaultPaths();
+    for (const auto& e : host.errors()) {
+      std::cerr << "warning: plugin library " << e.path << ": " << e.reason << "\n";
+    }
+    const TsplibInstance instance = readTsplib(file);
+    auto tour_solver = host.registry().create<TourSolver>(
+        defaultChoice(host.registry(), TourSolver::kInterfaceName, solver));
+    tour_solver->setup(Rng(seed));
+    const auto start = std::chrono::steady_clock::now();
+    const TourResult result = tour_solver->solve(instance.problem, budget_s);
+    const double time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (result.status == TourStatus::kInvalid) {
+      std::cerr << "surfscout tour: " << solver << " rejects " << file << ": " << result.message
+                << "\n";
+      return kExitBadInput;
+    }
+    nlohmann::ordered_json out;  // keys in the documented order
+    out["instance"] = instance.name;
+    out["solver"] = solver;
+    out["status"] = toString(result.status);
+    out["cost"] = result.cost;
+    out["reported_optimum"] = nullptr;
+    out["gap_percent"] = nullptr;
+    if (instance.reported_optimum && *instance.reported_optimum > 0) {
+      out["reported_optimum"] = *instance.reported_optimum;
+      out["gap_percent"] =
+          100.0 * (result.cost - *instance.reported_optimum) / *instance.reported_optimum;
+    }
+    out["time_s"] = time_s;
+    nlohmann::ordered_json tour = nlohmann::ordered_json::array();
+    for (int node : result.order) tour.push_back(node + 1);
+    out["tour"] = std::move(tour);
+    out["message"] = result.message;
+    std::cout << out.dump() << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "surfscout tour: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace surfscout
