@@ -15,17 +15,17 @@
 #include <sstream>
 
 #include "surfscout/collision_audit.hpp"
+#include "surfscout/evaluation.hpp"
 #include "surfscout/git_revision.hpp"
 #include "surfscout/ground_truth.hpp"
 #include "surfscout/interfaces/collision_checker.hpp"
 #include "surfscout/interfaces/planner.hpp"
 #include "surfscout/interfaces/sensor.hpp"
-#include "surfscout/evaluation.hpp"
 #include "surfscout/interfaces/surface_analyzer.hpp"
 #include "surfscout/interfaces/surface_model.hpp"
 #include "surfscout/interfaces/volumetric_map.hpp"
-#include "surfscout/ply.hpp"
 #include "surfscout/plugin_host.hpp"
+#include "surfscout/ply.hpp"
 #include "surfscout/robot.hpp"
 #include "surfscout/scene.hpp"
 
@@ -55,7 +55,8 @@ ParamSpecs runParamSpecs() {
             "Simulated time between two points of the coverage curve")
       .boolean("analyze_at_end", true,
                "Run the surface analyzer over the box at the end and write low_confidence.ply")
-      .real("start_free_radius_m", 0.8, 0.0, 10.0, "m",
+      .real(
+          "start_free_radius_m", 0.8, 0.0, 10.0, "m",
           "Half-size of the cube around the start known free before sensing (the robot is there)");
   return specs;
 }

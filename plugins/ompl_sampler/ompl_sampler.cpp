@@ -99,7 +99,10 @@ class SteeredPoseSpace final : public ob::CompoundStateSpace {
           to->as<ob::CompoundState>()->as<ob::SO2StateSpace::StateType>(1)->value;
     }
   }
-  bool hasSymmetricInterpolate() const override { return false; }
+  // hasSymmetricInterpolate() stays true although the yaw step is one-sided:
+  // RRT* reads it only to reuse a motion's validity for the reverse motion, and
+  // a segment here is free both ways or neither (false would only cost checks
+  // and a warning on every tree).
 };
 
 /// Uniform configurations in the region from the plugin's Rng; counts its draws,

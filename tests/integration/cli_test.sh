@@ -21,8 +21,10 @@ case "$case_name" in
     python3 - "$work/p.json" <<'PY' || exit 1
 import json, sys
 d = json.load(open(sys.argv[1]))
-want = {"planner": {"rh_nbv"}, "sampler": {"rrt"}, "volumetric_map": {"octomap"},
-        "sensor": {"depth_camera"}, "collision_checker": {"fcl"}}
+want = {"planner": {"rh_nbv", "pattern"}, "sampler": {"rrt", "ompl_rrt"},
+        "volumetric_map": {"octomap"}, "sensor": {"depth_camera"}, "collision_checker": {"fcl"},
+        "surface_model": {"tsdf"}, "surface_analyzer": {"poisson"},
+        "tour_solver": {"two_opt", "gtsp_two_opt"}}
 for interface, names in want.items():
     have = {p["name"] for p in d["interfaces"][interface]}
     missing = names - have
@@ -33,7 +35,9 @@ for interface, names in want.items():
                 if key not in param: sys.exit(f"FAIL: {p['name']}.{param.get('name')} lacks {key}")
 if d["load_errors"]: sys.exit(f"FAIL: load errors {d['load_errors']}")
 PY
-    "$bin" plugins | grep -q "edge_length_m (double, m) = 1" || fail "text listing lacks rrt.edge_length_m"
+    # Through a file: grep -q closing the pipe early would fail the run under pipefail.
+    "$bin" plugins > "$work/p.txt" || fail "plugins exited non-zero"
+    grep -q "edge_length_m (double, m) = 1" "$work/p.txt" || fail "text listing lacks rrt.edge_length_m"
     ;;
   validate_five_mistakes)
     "$bin" validate "$src/tests/integration/configs/five_mistakes.yaml" > "$work/out" 2>&1

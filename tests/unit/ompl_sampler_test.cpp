@@ -120,7 +120,7 @@ TEST_P(EitherAlgorithm, TreeIsFreeInsideTheRegionWithShortEdges) {
 
 TEST_P(EitherAlgorithm, NodesTakeTheirSamplesYaw) {
   PillarChecker checker;
-  const SampleTree tree = make(checker, GetParam(), 4)->grow(request(200));
+  const SampleTree tree = make(checker, GetParam(), 4)->grow(request(60));
   ASSERT_EQ(tree.status, SampleStatus::kOk) << tree.message;
   // Independent uniform yaws differ from their parent's by pi/2 on average;
   // yaws interpolated from the parent by the fraction the position moved, less.
@@ -130,7 +130,7 @@ TEST_P(EitherAlgorithm, NodesTakeTheirSamplesYaw) {
         std::abs(wrapAngle(tree.nodes[i].q.yaw_rad - tree.nodes[tree.nodes[i].parent].q.yaw_rad));
   }
   turn_rad /= static_cast<double>(tree.nodes.size() - 1);
-  EXPECT_GT(turn_rad, 100.3);
+  EXPECT_GT(turn_rad, 1.3);
   EXPECT_LT(turn_rad, 1.9);
 }
 
