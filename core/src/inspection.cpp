@@ -1,6 +1,8 @@
 #include "surfscout/inspection.hpp"
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -30,6 +32,11 @@ std::uint64_t packCell(std::int64_t x, std::int64_t y, std::int64_t z) {
          ((static_cast<std::uint64_t>(y) & kMask) << 21) | (static_cast<std::uint64_t>(z) & kMask);
 }
 
+std::uint64_t edgeKey(int from, int to) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) |
+         static_cast<std::uint32_t>(to);
+}
+
 /// Two unit vectors completing `n` (unit) to an orthonormal basis.
 std::pair<Vec3, Vec3> basisAround(const Vec3& n) {
   const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
@@ -45,71 +52,120 @@ double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
 }
 
 /// Shared by planSurfaceTour (one set per cluster, GTSP) and orderViews (one
-/// set per view, plain TSP so TSP-only solvers work too).
+/// set per view, plain TSP so TSP-only solvers work too); lazy evaluation as
+/// planSurfaceTour documents.
 InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
                          const std::vector<std::vector<Pose4>>& sets, bool clustered,
                          TourSolver& solver, PathCost& path_cost, double budget_s) {
-  InspectionTour tour;
-  // Problem nodes: 0 = q_curr, 1 = q_goal, then the kept configurations.
-  std::vector<int> ids{path_cost.addNode(q_curr), path_cost.addNode(q_goal)};
-  std::vector<int> source{-1, -1};
-  std::vector<std::vector<int>> clusters{{0}, {1}};
-  for (std::size_t k = 0; k < sets.size(); ++k) {
-    std::vector<int> kept;
-    for (const Pose4& q : sets[k]) {
-      const int id = path_cost.addNode(q);
-      if (!std::isfinite(path_cost.cost(ids[0], id)) || !std::isfinite(path_cost.cost(id, ids[1])))
-        continue;
-      kept.push_back(static_cast<int>(ids.size()));
-      ids.push_back(id);
-      source.push_back(static_cast<int>(k));
-    }
-    if (kept.empty()) {
-      tour.dropped.push_back(static_cast<int>(k));
-    } else {
-      clusters.push_back(std::move(kept));
-    }
-  }
-
-  TourProblem problem;
-  problem.num_nodes = static_cast<int>(ids.size());
-  problem.cost = [&path_cost, &ids](int a, int b) {
-    const double c = path_cost.cost(ids[a], ids[b]);
-    return std::isfinite(c) ? c : kUnreachableEdgeCostM;
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(std::max(0.0, budget_s)));
+  const auto remainingS = [&] {
+    return std::max(0.0, std::chrono::duration<double>(deadline - Clock::now()).count());
   };
-  if (clustered) problem.clusters = std::move(clusters);
-  problem.start = 0;
-  problem.end = 1;
-  const TourResult result = solver.solve(problem, budget_s);
-  if (result.status == TourStatus::kInvalid) {
-    tour.message = "tour solver: " + result.message;
-    return tour;
+  // Candidates: [0] = q_curr, [1] = q_goal, then every configuration.
+  std::vector<int> ids{path_cost.addNode(q_curr), path_cost.addNode(q_goal)};
+  std::vector<int> set_of{-1, -1};
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    for (const Pose4& q : sets[k]) {
+      ids.push_back(path_cost.addNode(q));
+      set_of.push_back(static_cast<int>(k));
+    }
   }
+  std::vector<bool> removed(ids.size(), false);
+  const auto estimate = [&path_cost](int u, int v) {
+    if (const auto known = path_cost.cachedCost(u, v)) return *known;
+    return (path_cost.node(v).p_W - path_cost.node(u).p_W).norm();
+  };
 
-  tour.waypoints.push_back(q_curr);
-  for (std::size_t k = 1; k < result.order.size(); ++k) {
-    const int from = ids[result.order[k - 1]];
-    const int to = ids[result.order[k]];
-    const std::vector<Pose4> leg = path_cost.path(from, to);
-    if (leg.empty()) {
-      tour.waypoints.clear();
-      tour.views.clear();
-      tour.view_sources.clear();
-      tour.message = "the best tour needs a leg with no path, from node " + std::to_string(from) +
-                     " to node " + std::to_string(to) + " of the path cost";
-      tour.cost_m = 0;
+  InspectionTour tour;
+  while (true) {
+    // The problem over the candidates still in: node n is candidate active[n].
+    std::vector<int> active{0, 1};
+    std::vector<std::vector<int>> clusters{{0}, {1}};
+    std::vector<int> cluster_of_set(sets.size(), -1);
+    for (std::size_t c = 2; c < ids.size(); ++c) {
+      if (removed[c]) continue;
+      const int node = static_cast<int>(active.size());
+      active.push_back(static_cast<int>(c));
+      int& cluster = cluster_of_set[set_of[c]];
+      if (cluster < 0) {
+        cluster = static_cast<int>(clusters.size());
+        clusters.emplace_back();
+      }
+      clusters[cluster].push_back(node);
+    }
+    TourProblem problem;
+    problem.num_nodes = static_cast<int>(active.size());
+    problem.cost = [&](int a, int b) {
+      const double c = estimate(ids[active[a]], ids[active[b]]);
+      return std::isfinite(c) ? c : kUnreachableEdgeCostM;
+    };
+    if (clustered) problem.clusters = clusters;
+    problem.start = 0;
+    problem.end = 1;
+    const TourResult result = solver.solve(problem, remainingS());
+    if (result.status == TourStatus::kInvalid) {
+      tour.message = "tour solver: " + result.message;
       return tour;
     }
-    tour.waypoints.insert(tour.waypoints.end(), leg.begin() + 1, leg.end());
-    tour.cost_m += path_cost.cost(from, to);
-    if (k + 1 < result.order.size()) {
-      tour.views.push_back(path_cost.node(to));
-      tour.view_sources.push_back(source[result.order[k]]);
+
+    // Evaluate the legs exactly; a leg that was only estimated may be longer.
+    bool learned = false;
+    std::vector<int> stranded;  // candidates on legs with no path
+    for (std::size_t k = 1; k < result.order.size(); ++k) {
+      const int u = active[result.order[k - 1]];
+      const int v = active[result.order[k]];
+      const bool known = path_cost.cachedCost(ids[u], ids[v]).has_value();
+      const double exact = path_cost.cost(ids[u], ids[v]);
+      if (!known && exact > (path_cost.node(ids[v]).p_W - path_cost.node(ids[u]).p_W).norm()) {
+        learned = true;
+      }
+      if (!std::isfinite(exact)) {
+        stranded.push_back(u);
+        stranded.push_back(v);
+      }
     }
+    const bool time_left = remainingS() > 0;
+    (void)time_left;
+    if (!stranded.empty()) {
+      // Configurations on pathless legs that are cut off from q_curr or q_goal
+      // leave the problem; if none is, q_goal itself is out of reach.
+      bool pruned = false;
+      for (int c : stranded) {
+        if (c < 2 || removed[c]) continue;
+        if (!std::isfinite(path_cost.cost(ids[0], ids[c])) ||
+            !std::isfinite(path_cost.cost(ids[c], ids[1]))) {
+          removed[c] = true;
+          pruned = true;
+        }
+      }
+      if (pruned && time_left) continue;
+      tour.message = pruned ? "ran out of time while removing unreachable configurations"
+                            : "no path joins the tour (q_goal unreachable from q_curr?)";
+      return tour;
+    }
+
+    tour.status = learned ? TourStatus::kTimeout : result.status;
+    tour.message = result.message;
+    tour.waypoints.push_back(q_curr);
+    for (std::size_t k = 1; k < result.order.size(); ++k) {
+      const int u = active[result.order[k - 1]];
+      const int v = active[result.order[k]];
+      const std::vector<Pose4> leg = path_cost.path(ids[u], ids[v]);
+      tour.waypoints.insert(tour.waypoints.end(), leg.begin() + 1, leg.end());
+      tour.cost_m += path_cost.cost(ids[u], ids[v]);
+      if (k + 1 < result.order.size()) {
+        tour.views.push_back(path_cost.node(ids[v]));
+        tour.view_sources.push_back(set_of[v]);
+      }
+    }
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      if (cluster_of_set[k] < 0) tour.dropped.push_back(static_cast<int>(k));
+    }
+    return tour;
   }
-  tour.status = result.status;
-  tour.message = result.message;
-  return tour;
 }
 
 }  // namespace
@@ -296,6 +352,10 @@ PathCost::PathCost(const VolumetricMap& map, const CollisionChecker& checker,
   require(options.search_margin_m >= 0 && std::isfinite(options.search_margin_m),
           "PathCostOptions::search_margin_m", options.search_margin_m,
           "must be a non-negative finite length");
+  require(options.max_search_margin_m >= options.search_margin_m &&
+              std::isfinite(options.max_search_margin_m),
+          "PathCostOptions::max_search_margin_m", options.max_search_margin_m,
+          "must be finite and at least search_margin_m");
   require(options.max_expansions > 0, "PathCostOptions::max_expansions",
           static_cast<double>(options.max_expansions), "must be positive");
 }
@@ -315,6 +375,12 @@ const Pose4& PathCost::node(int id) const {
 
 double PathCost::cost(int from, int to) { return edge(from, to).cost_m; }
 
+std::optional<double> PathCost::cachedCost(int from, int to) const {
+  const auto it = edges_.find(edgeKey(from, to));
+  if (it == edges_.end()) return std::nullopt;
+  return it->second.cost_m;
+}
+
 std::vector<Pose4> PathCost::path(int from, int to) {
   const Edge& e = edge(from, to);
   if (!std::isfinite(e.cost_m)) return {};
@@ -327,8 +393,7 @@ std::vector<Pose4> PathCost::path(int from, int to) {
 const PathCost::Edge& PathCost::edge(int from, int to) {
   const Pose4& a = node(from);
   const Pose4& b = node(to);
-  const std::uint64_t key =
-      (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint32_t>(to);
+  const std::uint64_t key = edgeKey(from, to);
   if (auto it = edges_.find(key); it != edges_.end()) return it->second;
   Edge e;
   if (from == to) {
@@ -345,12 +410,8 @@ PathCost::Key PathCost::keyOf(const Vec3& p_W) const {
   return ((p_W - *lattice_origin_W_) / map_.resolution()).array().round().cast<int>();
 }
 
-std::uint64_t PathCost::packKey(const Key& key) const {
-  return packCell(key.x(), key.y(), key.z());
-}
-
 bool PathCost::cellFree(const Key& key, const Vec3& center_W) {
-  const std::uint64_t packed = packKey(key);
+  const std::uint64_t packed = packCell(key.x(), key.y(), key.z());
   if (auto it = free_cells_.find(packed); it != free_cells_.end()) return it->second;
   const bool free = checker_.isFree(Pose4{center_W, 0.0}, UnknownPolicy::kBlocked);
   free_cells_.emplace(packed, free);
@@ -360,11 +421,53 @@ bool PathCost::cellFree(const Key& key, const Vec3& center_W) {
 PathCost::Edge PathCost::search(const Pose4& a, const Pose4& b) {
   Edge unreachable;
   unreachable.cost_m = kInf;
+  std::optional<std::vector<Vec3>> centers;
+  std::size_t region_cells = 0;
+  for (double margin_m = options_.search_margin_m;; margin_m *= 2) {
+    std::size_t previous_cells = region_cells;
+    bool exhausted = false;
+    centers = searchCells(a, b, margin_m, region_cells, exhausted);
+    // Widen only while the box still grows inside the map and the search
+    // stopped for want of room, not of expansions.
+    if (centers || exhausted || region_cells == previous_cells ||
+        margin_m >= options_.max_search_margin_m) {
+      break;
+    }
+    margin_m = std::min(margin_m, options_.max_search_margin_m / 2);
+  }
+  if (!centers) return unreachable;
+
+  // The cell centres keep the start's yaw; the last segment turns to the goal's.
+  std::vector<Pose4> raw{a};
+  for (const Vec3& c : *centers) raw.push_back(Pose4{c, a.yaw_rad});
+  raw.push_back(b);
+
+  // String pulling: from each kept waypoint jump to the farthest next one the
+  // checker lets through, which also verifies every flown segment.
+  Edge e;
+  e.cost_m = 0;
+  std::size_t i = 0;
+  const std::size_t last = raw.size() - 1;
+  while (i < last) {
+    std::size_t j = i + 1;
+    if (!checker_.isSegmentFree(raw[i], raw[j], UnknownPolicy::kBlocked)) return unreachable;
+    while (j < last && checker_.isSegmentFree(raw[i], raw[j + 1], UnknownPolicy::kBlocked)) ++j;
+    e.cost_m += (raw[j].p_W - raw[i].p_W).norm();
+    if (j != last) e.corners.push_back(raw[j]);
+    i = j;
+  }
+  return e;
+}
+
+std::optional<std::vector<Vec3>> PathCost::searchCells(const Pose4& a, const Pose4& b,
+                                                       double margin_m, std::size_t& region_cells,
+                                                       bool& exhausted) {
   const double resolution = map_.resolution();
-  const Vec3 margin = Vec3::Constant(options_.search_margin_m);
+  const Vec3 margin = Vec3::Constant(margin_m);
   const std::vector<MapCell> cells =
       map_.cells(Aabb{a.p_W.cwiseMin(b.p_W) - margin, a.p_W.cwiseMax(b.p_W) + margin});
-  if (cells.empty()) return unreachable;
+  region_cells = cells.size();
+  if (cells.empty()) return std::nullopt;
   if (!lattice_origin_W_) lattice_origin_W_ = cells.front().center_W;
 
   // A dense local grid over the returned cells; cells the map left out (outside
@@ -392,9 +495,9 @@ PathCost::Edge PathCost::search(const Pose4& a, const Pose4& b) {
   }
   const Key start = keyOf(a.p_W);
   const Key goal = keyOf(b.p_W);
-  if (!insideGrid(start) || !insideGrid(goal)) return unreachable;
-  // The endpoints are where the robot is or will be; the segment checks below
-  // decide whether leaving and reaching them is possible.
+  if (!insideGrid(start) || !insideGrid(goal)) return std::nullopt;
+  // The endpoints are where the robot is or will be; the segment checks of
+  // search() decide whether leaving and reaching them is possible.
   status[local(start)] = 2;
   status[local(goal)] = 2;
   const auto centerOf = [&](const Key& k) -> Vec3 {
@@ -422,22 +525,32 @@ PathCost::Edge PathCost::search(const Pose4& a, const Pose4& b) {
     }
     return true;
   };
+  // Octile distance: the exact 26-connected length without obstacles, so
+  // consistent and tighter than the straight line.
+  const auto heuristic = [&](const Key& k) {
+    std::array<int, 3> d{std::abs(k.x() - goal.x()), std::abs(k.y() - goal.y()),
+                         std::abs(k.z() - goal.z())};
+    std::sort(d.begin(), d.end());
+    return resolution * (std::sqrt(3.0) * d[0] + std::sqrt(2.0) * (d[1] - d[0]) + (d[2] - d[1]));
+  };
+  const auto keyAt = [&](std::size_t index) -> Key {
+    const auto i = static_cast<int>(index);
+    return Key(i % dims.x(), (i / dims.x()) % dims.y(), i / (dims.x() * dims.y())) + lo;
+  };
 
   std::vector<double> g(size, kInf);
   std::vector<std::int64_t> parent(size, -1);
   using Entry = std::pair<double, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  const Vec3 goal_W = centerOf(goal);
-  const auto heuristic = [&](const Key& k) { return (centerOf(k) - goal_W).norm(); };
-  const auto keyAt = [&](std::size_t index) -> Key {
-    const auto i = static_cast<int>(index);
-    return Key(i % dims.x(), (i / dims.x()) % dims.y(), i / (dims.x() * dims.y())) + lo;
-  };
   g[local(start)] = 0;
   open.emplace(heuristic(start), local(start));
   std::size_t expansions = 0;
   bool found = false;
-  while (!open.empty() && expansions < options_.max_expansions) {
+  while (!open.empty()) {
+    if (expansions >= options_.max_expansions) {
+      exhausted = true;
+      break;
+    }
     const auto [f, index] = open.top();
     open.pop();
     const Key k = keyAt(index);
@@ -464,35 +577,16 @@ PathCost::Edge PathCost::search(const Pose4& a, const Pose4& b) {
       }
     }
   }
-  if (!found) return unreachable;
+  if (!found) return std::nullopt;
 
-  // Cell centres strictly between the endpoint cells, in flying order. They
-  // keep the start's yaw; the last segment turns to the goal's.
-  std::vector<Pose4> raw{a};
+  // Cell centres strictly between the endpoint cells, in flying order.
   std::vector<Vec3> centers;
   for (std::int64_t at = parent[local(goal)];
        at >= 0 && static_cast<std::size_t>(at) != local(start); at = parent[at]) {
     centers.push_back(centerOf(keyAt(static_cast<std::size_t>(at))));
   }
   std::reverse(centers.begin(), centers.end());
-  for (const Vec3& c : centers) raw.push_back(Pose4{c, a.yaw_rad});
-  raw.push_back(b);
-
-  // String pulling: from each kept waypoint jump to the farthest next one the
-  // checker lets through, which also verifies every flown segment.
-  Edge e;
-  e.cost_m = 0;
-  std::size_t i = 0;
-  const std::size_t last = raw.size() - 1;
-  while (i < last) {
-    std::size_t j = i + 1;
-    if (!checker_.isSegmentFree(raw[i], raw[j], UnknownPolicy::kBlocked)) return unreachable;
-    while (j < last && checker_.isSegmentFree(raw[i], raw[j + 1], UnknownPolicy::kBlocked)) ++j;
-    e.cost_m += (raw[j].p_W - raw[i].p_W).norm();
-    if (j != last) e.corners.push_back(raw[j]);
-    i = j;
-  }
-  return e;
+  return centers;
 }
 
 // ------------------------------------------------------------------ tours

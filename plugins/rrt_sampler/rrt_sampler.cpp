@@ -58,9 +58,12 @@ class RrtSampler final : public Sampler {
         timed_out = true;
         break;
       }
-      const Vec3 p_rand(rng_.uniform(region.min.x(), region.max.x()),
-                        rng_.uniform(region.min.y(), region.max.y()),
-                        rng_.uniform(region.min.z(), region.max.z()));
+      // One draw per statement: the order of evaluation of function arguments
+      // is unspecified, and the same seed must give the same tree everywhere.
+      const double x = rng_.uniform(region.min.x(), region.max.x());
+      const double y = rng_.uniform(region.min.y(), region.max.y());
+      const double z = rng_.uniform(region.min.z(), region.max.z());
+      const Vec3 p_rand(x, y, z);
       const double yaw = rng_.uniform(-std::numbers::pi, std::numbers::pi);
       std::size_t nearest = 0;
       double best = std::numeric_limits<double>::infinity();

@@ -106,6 +106,17 @@ print(f"quick: {m['completion_time_s']:.0f} s simulated, {m['path_length_m']:.1f
       f"{100*m['explored_free_fraction']:.1f} % explored, wall {m['wall_time_s']:.1f} s")
 PY
     grep -q "^seed: 4" "$work/a/config.resolved.yaml" || fail "resolved config lacks the seed"
+    # surfscout eval scores the written surface.ply to the run's own coverage.
+    "$bin" eval --mesh builtin:quick --points "$work/a/surface.ply" > "$work/eval.json" \
+      || fail "eval exited non-zero"
+    python3 - "$work/a/metrics.json" "$work/eval.json" <<'PY' || exit 1
+import json, sys
+m, e = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+for key in ("surface_coverage", "observable_coverage", "avg_confidence"):
+    if abs(m[key] - e[key]) > 1e-6: sys.exit(f"FAIL: {key}: run {m[key]} vs eval {e[key]}")
+if m["confidence_histogram"] != e["confidence_histogram"]: sys.exit("FAIL: histograms differ")
+print(f"eval agrees: coverage {100*e['surface_coverage']:.2f} %")
+PY
     ;;
   *)
     fail "unknown case $case_name"

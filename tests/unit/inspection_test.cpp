@@ -119,11 +119,13 @@ class Room : public testing::Test {
     return solver;
   }
 
-  /// Occupied slab x in [5.7, 6.3] across the room, with a door y in [2.4, 3.6],
-  /// z in [0.6, 2.4] unless closed.
-  void buildWall(bool with_door) {
+  /// Occupied slab x in [5.7, 6.3] across the room, with a door 1.2 m wide
+  /// from y = door_y_m, z in [0.6, 2.4] unless closed.
+  void buildWall(bool with_door, double door_y_m = 2.4) {
     map_.fill(Aabb{Vec3(5.7, 0, 0), Vec3(6.3, 6, 3)}, CellState::kOccupied);
-    if (with_door) map_.fill(Aabb{Vec3(5.7, 2.4, 0.6), Vec3(6.3, 3.6, 2.4)}, CellState::kFree);
+    if (with_door) {
+      map_.fill(Aabb{Vec3(5.7, door_y_m, 0.6), Vec3(6.3, door_y_m + 1.2, 2.4)}, CellState::kFree);
+    }
   }
 
   Aabb box_{Vec3(0, 0, 0), Vec3(12, 6, 3)};
@@ -390,6 +392,23 @@ TEST_F(Room, PathCostGoesThroughTheDoor) {
   }
 }
 
+TEST_F(Room, PathCostWidensTheSearchForLongDetours) {
+  buildWall(true, 4.2);  // the robot passes at y in [4.5, 5.1]
+  const Pose4 a{Vec3(3, 1, 1.5), 0.0};
+  const Pose4 b{Vec3(9, 1, 1.5), 0.0};
+  PathCost fixed(map_, checker_, PathCostOptions{2.0, 2.0, 300000});
+  EXPECT_EQ(fixed.cost(fixed.addNode(a), fixed.addNode(b)),
+            std::numeric_limits<double>::infinity());
+  PathCost widening(map_, checker_, PathCostOptions{2.0, 16.0, 300000});
+  const int ia = widening.addNode(a);
+  const int ib = widening.addNode(b);
+  EXPECT_GE(widening.cost(ia, ib), 2 * std::hypot(3.0, 3.5) - 1e-9);
+  const auto path = widening.path(ia, ib);
+  ASSERT_GE(path.size(), 3u);
+  EXPECT_TRUE(
+      std::any_of(path.begin(), path.end(), [](const Pose4& q) { return q.p_W.y() > 4.4; }));
+}
+
 TEST_F(Room, PathCostIsInfiniteWithoutAPathAndCaches) {
   buildWall(false);
   PathCost cost(map_, checker_);
@@ -431,6 +450,23 @@ TEST_F(Room, SurfaceTourTakesOneSamplePerClusterOnTheShortestRoute) {
   ASSERT_EQ(tour.waypoints.size(), 5u);
   EXPECT_EQ(tour.waypoints.front().p_W, q_curr.p_W);
   EXPECT_EQ(tour.waypoints.back().p_W, q_goal.p_W);
+}
+
+TEST_F(Room, SurfaceTourReSolvesWhenTheStraightLineLied) {
+  // Straight-line costs favour the sample behind the wall (4.1 m against
+  // 6.2 m); its true cost goes round through the door at y = 4.8 (> 14 m).
+  buildWall(true, 4.2);
+  auto gtsp = solver("gtsp_two_opt");
+  ASSERT_TRUE(gtsp);
+  PathCost cost(map_, checker_);
+  const std::vector<std::vector<Pose4>> sets{
+      {Pose4{Vec3(7, 1.5, 1.5), 0.0}, Pose4{Vec3(2, 1, 1.5), 0.0}}};
+  const InspectionTour tour = planSurfaceTour(
+      Pose4{Vec3(5, 1, 1.5), 0.0}, Pose4{Vec3(5, 2, 1.5), 0.0}, sets, *gtsp, cost, kBudgetS);
+  ASSERT_NE(tour.status, TourStatus::kInvalid) << tour.message;
+  ASSERT_EQ(tour.views.size(), 1u);
+  EXPECT_EQ(tour.views[0].p_W, Vec3(2, 1, 1.5));
+  EXPECT_NEAR(tour.cost_m, 3.0 + std::hypot(3.0, 1.0), 1e-9);
 }
 
 TEST_F(Room, SurfaceTourExpandsDetoursIntoFlyableWaypoints) {

@@ -115,10 +115,12 @@ std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
 
 struct PathCostOptions {
   /// The A* search is confined to the box around the two endpoints grown by
-  /// this much on every side; a detour that needs more is "unreachable".
-  double search_margin_m = 4.0;
-  /// Cells an A* search may expand before giving up (unreachable).
-  std::size_t max_expansions = 200000;
+  /// this much on every side; when it finds nothing the margin doubles, up to
+  /// max_search_margin_m (or until the box holds the whole map).
+  double search_margin_m = 2.0;
+  double max_search_margin_m = 16.0;
+  /// Cells one A* search may expand before giving up (unreachable).
+  std::size_t max_expansions = 300000;
 };
 
 /// Travel cost between configurations registered with addNode(): the straight
@@ -145,6 +147,8 @@ class PathCost {
   const Pose4& node(int id) const;
   /// Metres from node `from` to node `to`; +infinity when unreachable.
   double cost(int from, int to);
+  /// cost(from, to) if it has been computed already, else nullopt (no work).
+  std::optional<double> cachedCost(int from, int to) const;
   /// The waypoints to fly from `from` to `to`, both included: {q_from, q_to}
   /// for a straight segment, with the A* corners between otherwise (they keep
   /// q_from's yaw; the last segment turns to q_to's). Consecutive waypoints are
@@ -160,9 +164,12 @@ class PathCost {
 
   const Edge& edge(int from, int to);
   Edge search(const Pose4& a, const Pose4& b);
+  /// One A* within the endpoints' box grown by margin_m; nullopt when it finds
+  /// no cell path. `region_cells` gets the number of map cells searched over.
+  std::optional<std::vector<Vec3>> searchCells(const Pose4& a, const Pose4& b, double margin_m,
+                                               std::size_t& region_cells, bool& exhausted);
   bool cellFree(const Key& key, const Vec3& center_W);
   Key keyOf(const Vec3& p_W) const;
-  std::uint64_t packKey(const Key& key) const;
 
   const VolumetricMap& map_;
   const CollisionChecker& checker_;
@@ -198,17 +205,29 @@ struct InspectionTour {
 
 /// IV.D step 3: the GTSP visiting one sample of each cluster's set, from
 /// q_curr (fixed start) to q_goal (fixed end), costs from `path_cost` (which
-/// gets every configuration as a node). Samples with no path from q_curr or
-/// to q_goal are removed first; a set left empty is reported in `dropped`.
-/// The solver must accept clusters (e.g. gtsp_two_opt). kInvalid (with a
-/// message) when q_goal is unreachable or the solver fails.
+/// gets every configuration as a node). The solver must accept clusters
+/// (e.g. gtsp_two_opt).
+///
+/// Costs are evaluated lazily, because an A* per blocked pair of hundreds of
+/// samples is far too slow: the solver sees the exact cost of pairs already
+/// evaluated and the straight-line distance (a lower bound) for the others;
+/// the legs of its tour are then evaluated exactly and the problem re-solved
+/// until the tour's legs were all exact before solving (it is then as good as
+/// a solve on the full matrix would find, since every other tour only looked
+/// cheaper). A tour leg with no path makes its samples that cannot be reached
+/// from q_curr or cannot reach q_goal leave the problem; a set left empty is
+/// reported in `dropped`. budget_s bounds the whole call (solves and
+/// evaluations); running out returns the last tour, exactly costed, with
+/// kTimeout. kInvalid (with a message) when q_goal is unreachable or the
+/// solver fails.
 InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
                                const std::vector<std::vector<Pose4>>& samples_per_cluster,
                                TourSolver& solver, PathCost& path_cost, double budget_s);
 
 /// IV.D step 5 ordering: the open TSP path through every view from q_curr to
-/// q_goal (both fixed), costs from `path_cost`. Views with no path from
-/// q_curr or to q_goal are dropped. A plain TSP, so any TourSolver works.
+/// q_goal (both fixed), costs from `path_cost`, evaluated lazily as in
+/// planSurfaceTour; views with no path from q_curr or to q_goal are dropped.
+/// A plain TSP, so any TourSolver works.
 InspectionTour orderViews(const Pose4& q_curr, const Pose4& q_goal, const std::vector<Pose4>& views,
                           TourSolver& solver, PathCost& path_cost, double budget_s);
 
