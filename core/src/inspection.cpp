@@ -25,7 +25,7 @@ void require(bool ok, const std::string& key, double value, const std::string& r
   throw std::invalid_argument(message.str());
 }
 
-/// 21 bits per axis; distant cells may share a key, so users compare positions too.
+/// 21 bits per axis: keys repeat every 2^21 cells, far beyond any mapped box.
 std::uint64_t packCell(std::int64_t x, std::int64_t y, std::int64_t z) {
   constexpr std::uint64_t kMask = (std::uint64_t{1} << 21) - 1;
   return ((static_cast<std::uint64_t>(x) & kMask) << 42) |
@@ -128,7 +128,7 @@ InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
       }
     }
     const bool time_left = remainingS() > 0;
-    (void)time_left;
+    if (learned && time_left) continue;
     if (!stranded.empty()) {
       // Configurations on pathless legs that are cut off from q_curr or q_goal
       // leave the problem; if none is, q_goal itself is out of reach.
@@ -142,8 +142,9 @@ InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
         }
       }
       if (pruned && time_left) continue;
-      tour.message = pruned ? "ran out of time while removing unreachable configurations"
-                            : "no path joins the tour (q_goal unreachable from q_curr?)";
+      tour.message = pruned
+                         ? "ran out of time while removing unreachable configurations"
+                         : "every tour needs a leg with no path (is q_goal reachable from q_curr?)";
       return tour;
     }
 
