@@ -562,4 +562,16 @@ class TsplibParser {
 
 TsplibInstance readTsplib(const std::filesystem::path& file) { return TsplibParser(file).parse(); }
 
+double improvementTolerance(double total) { return 1e-10 * (1.0 + std::abs(total)); }
+
+TourBudget::TourBudget(double budget_s)
+    : deadline_(std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(budget_s > 0 ? std::min(budget_s, 1e6) : 0.0))) {}
+
+bool TourBudget::expired() {
+  if (!expired_ && std::chrono::steady_clock::now() >= deadline_) expired_ = true;
+  return expired_;
+}
+
 }  // namespace surfscout

@@ -26,8 +26,6 @@
 namespace surfscout {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// At most this many movable clusters: every order is tried (kOptimal).
 constexpr int kMaxFreeForEnumeration = 3;
@@ -35,29 +33,6 @@ constexpr int kMaxFreeForEnumeration = 3;
 constexpr int kMaxSegment = 3;
 /// Fewer free slots are kicked by a random order instead of a double bridge.
 constexpr int kMinFreeForDoubleBridge = 12;
-
-/// Improvements smaller than this (relative) are rounding noise; ignoring them
-/// guarantees the descent terminates.
-double tolerance(double total) { return 1e-10 * (1.0 + std::abs(total)); }
-
-class Budget {
- public:
-  // NaN and negative budgets are spent already; huge ones are capped so the
-  // deadline cannot overflow.
-  explicit Budget(double budget_s)
-      : deadline_(Clock::now() +
-                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                      budget_s > 0 ? std::min(budget_s, 1e6) : 0.0))) {}
-  bool expired() {
-    if (!expired_ && Clock::now() >= deadline_) expired_ = true;
-    return expired_;
-  }
-  bool hasExpired() const { return expired_; }
-
- private:
-  Clock::time_point deadline_;
-  bool expired_ = false;
-};
 
 /// Every variant in one shape: a cycle of slots over tokens, the clusters plus
 /// a dummy cluster (token m) holding a dummy node (node n) whose edges cost
@@ -170,7 +145,7 @@ struct Tour {
 
 class Search {
  public:
-  Search(const Frame& frame, Budget& budget) : f_(frame), budget_(budget) {}
+  Search(const Frame& frame, TourBudget& budget) : f_(frame), budget_(budget) {}
 
   /// Nearest neighbour over all candidate nodes of the unvisited clusters.
   Tour construct() {
@@ -489,7 +464,7 @@ class Search {
   /// and any candidate of its other end; `entry_side` says which end grows.
   bool promising(const Tour& t, int i, int j, bool entry_side) {
     const int size = static_cast<int>(t.seq.size());
-    const double threshold = t.cost - tolerance(t.cost);
+    const double threshold = t.cost - improvementTolerance(t.cost);
     const double inner = *std::min_element(free_.begin(), free_.end());
     const double coarse = min_forward_[i - 1] + f_.gap(t.seq[i - 1], t.seq[j]) + inner +
                           f_.gap(t.seq[i], t.seq[j + 1 == size ? 0 : j + 1]) + min_backward_[j + 1];
@@ -523,7 +498,8 @@ class Search {
         }
       }
       free_.swap(step_);
-      if (promising(t, i, j, true) && reversedCost(t, i, j) < t.cost - tolerance(t.cost)) {
+      if (promising(t, i, j, true) &&
+          reversedCost(t, i, j) < t.cost - improvementTolerance(t.cost)) {
         reverse(t, i, j);
         return true;
       }
@@ -547,7 +523,8 @@ class Search {
         }
       }
       free_.swap(step_);
-      if (promising(t, i, j, false) && reversedCost(t, i, j) < t.cost - tolerance(t.cost)) {
+      if (promising(t, i, j, false) &&
+          reversedCost(t, i, j) < t.cost - improvementTolerance(t.cost)) {
         reverse(t, i, j);
         return true;
       }
@@ -586,7 +563,7 @@ class Search {
       backward += f_.cost(t.sel[s + 1], t.sel[s]);
     }
     const double removal = f_.cost(p, first) + forward + f_.cost(last, q) - f_.cost(p, q);
-    if (removal <= tolerance(t.cost)) return false;
+    if (removal <= improvementTolerance(t.cost)) return false;
     for (int at = f_.lo() - 1; at <= f_.hi(); ++at) {
       if (at >= i - 1 && at <= i + k - 1) continue;
       const int a = node(at);
@@ -608,7 +585,7 @@ class Search {
         flip = reversed < keep;
         insertion = std::min(keep, reversed);
       }
-      if (insertion - f_.cost(a, b) - removal >= -tolerance(t.cost)) continue;
+      if (insertion - f_.cost(a, b) - removal >= -improvementTolerance(t.cost)) continue;
       if (k == 1) t.sel[i] = choice;
       const int insert_at = at < i ? at + 1 : at + 1 - k;
       for (auto* v : {&t.seq, &t.sel}) {
@@ -629,7 +606,7 @@ class Search {
   }
 
   const Frame& f_;
-  Budget& budget_;
+  TourBudget& budget_;
   std::vector<std::size_t> offset_;  // slot -> first label of its candidates
   std::vector<double> forward_;
   std::vector<double> backward_;
@@ -690,7 +667,7 @@ class GtspTwoOptSolver final : public TourSolver {
 
   TourResult solve(const TourProblem& problem, double budget_s) override {
     lifecycle_.requireSetUp("solve");
-    Budget budget(budget_s);
+    TourBudget budget(budget_s);
     TourResult result;
     if (auto error = checkProblem(problem)) return invalid(*error);
     if (problem.num_nodes == 0) {
@@ -718,7 +695,7 @@ class GtspTwoOptSolver final : public TourSolver {
         search.kick(t, rng);
         search.descend(t, false);
         // Equal costs are accepted so the search can drift along plateaus.
-        if (t.cost <= best.cost + tolerance(best.cost)) best = std::move(t);
+        if (t.cost <= best.cost + improvementTolerance(best.cost)) best = std::move(t);
       }
       // Don't-look bits may leave moves untried: end in a true local optimum.
       if (restarts > 0) search.descend(best, true);

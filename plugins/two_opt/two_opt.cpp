@@ -19,37 +19,12 @@
 namespace surfscout {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 /// At most this many movable nodes: every order is tried (kOptimal).
 constexpr int kMaxFreeForEnumeration = 3;
 /// Or-opt moves segments of 1 to this many nodes.
 constexpr int kMaxSegment = 3;
 /// Fewer free slots are kicked by a random order instead of a double bridge.
 constexpr int kMinFreeForDoubleBridge = 12;
-
-/// Improvements smaller than this (relative) are rounding noise; ignoring them
-/// guarantees the descent terminates.
-double tolerance(double total) { return 1e-10 * (1.0 + std::abs(total)); }
-
-class Budget {
- public:
-  // NaN and negative budgets are spent already; huge ones are capped so the
-  // deadline cannot overflow.
-  explicit Budget(double budget_s)
-      : deadline_(Clock::now() +
-                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                      budget_s > 0 ? std::min(budget_s, 1e6) : 0.0))) {}
-  bool expired() {
-    if (!expired_ && Clock::now() >= deadline_) expired_ = true;
-    return expired_;
-  }
-  bool hasExpired() const { return expired_; }
-
- private:
-  Clock::time_point deadline_;
-  bool expired_ = false;
-};
 
 /// Every variant in one shape: a cycle of slots over tokens, the nodes plus a
 /// dummy (token n) whose edges cost nothing. The dummy turns an open path into
@@ -121,7 +96,7 @@ class Frame {
 
 class Search {
  public:
-  Search(const Frame& frame, Budget& budget) : f_(frame), budget_(budget) {}
+  Search(const Frame& frame, TourBudget& budget) : f_(frame), budget_(budget) {}
 
   std::vector<int> nearestNeighbour() const {
     const std::vector<int>& initial = f_.initialSlots();
@@ -207,7 +182,7 @@ class Search {
           const int d = x[next(x, j)];
           const double delta =
               f_.cost(a, c) + f_.cost(b, d) - f_.cost(a, b) - f_.cost(c, d) + backward - forward;
-          if (delta < -tolerance(total)) {
+          if (delta < -improvementTolerance(total)) {
             std::reverse(x.begin() + i, x.begin() + j + 1);
             total += delta;
             improved = any = true;
@@ -239,7 +214,7 @@ class Search {
           backward += f_.cost(x[t + 1], x[t]);
         }
         const double removal = f_.cost(p, first) + forward + f_.cost(last, q) - f_.cost(p, q);
-        if (removal <= tolerance(total)) continue;
+        if (removal <= improvementTolerance(total)) continue;
         for (int at = f_.lo() - 1; at <= f_.hi(); ++at) {
           if (at >= i - 1 && at <= i + k - 1) continue;
           const int a = x[at];
@@ -247,7 +222,7 @@ class Search {
           const double keep = f_.cost(a, first) + forward + f_.cost(last, b);
           const double flip = f_.cost(a, last) + backward + f_.cost(first, b);
           const double delta = std::min(keep, flip) - f_.cost(a, b) - removal;
-          if (delta >= -tolerance(total)) continue;
+          if (delta >= -improvementTolerance(total)) continue;
           std::vector<int> segment(x.begin() + i, x.begin() + i + k);
           if (flip < keep) std::reverse(segment.begin(), segment.end());
           x.erase(x.begin() + i, x.begin() + i + k);
@@ -263,7 +238,7 @@ class Search {
   }
 
   const Frame& f_;
-  Budget& budget_;
+  TourBudget& budget_;
 };
 
 /// The costs as a matrix with a zero dummy row and column (node n); nullopt
@@ -299,7 +274,7 @@ class TwoOptSolver final : public TourSolver {
 
   TourResult solve(const TourProblem& problem, double budget_s) override {
     lifecycle_.requireSetUp("solve");
-    Budget budget(budget_s);
+    TourBudget budget(budget_s);
     TourResult result;
     if (auto error = checkProblem(problem)) return invalid(*error);
     for (const auto& cluster : problem.clusters) {
@@ -332,7 +307,7 @@ class TwoOptSolver final : public TourSolver {
         search.descend(x);
         const double total = frame.cycleCost(x);
         // Equal costs are accepted so the search can drift along plateaus.
-        if (total <= best_cost + tolerance(best_cost)) {
+        if (total <= best_cost + improvementTolerance(best_cost)) {
           best_cost = std::min(best_cost, total);
           best = std::move(x);
         }

@@ -5,6 +5,7 @@
 // reader. All functions are pure and thread safe; each call of
 // `problem.cost` must be safe from the calling thread.
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -59,5 +60,23 @@ struct TsplibInstance {
 /// std::runtime_error "FILE:LINE: what is wrong" for unreadable, unsupported or
 /// malformed files.
 TsplibInstance readTsplib(const std::filesystem::path& file);
+
+/// Improvements smaller than this (relative to `total`) are rounding noise;
+/// local searches that ignore them are guaranteed to terminate.
+double improvementTolerance(double total);
+
+/// A solve's wall-clock budget. NaN and negative budgets are spent already;
+/// huge ones are capped so the deadline cannot overflow. Once expired() has
+/// said true it stays true, so a search sees one consistent answer.
+class TourBudget {
+ public:
+  explicit TourBudget(double budget_s);
+  bool expired();
+  bool hasExpired() const { return expired_; }
+
+ private:
+  std::chrono::steady_clock::time_point deadline_;
+  bool expired_ = false;
+};
 
 }  // namespace surfscout
