@@ -723,10 +723,14 @@ std::vector<Pose4> primalSampleCover(const std::vector<Vec3>& frontiers_W,
       segment = active[rng.index(active.size())];
     }
     const auto& [a, b] = segments[segment];
-    Vec3 offset(rng.normal(), rng.normal(), rng.normal());
+    // One draw per statement: argument evaluation order is unspecified, and
+    // the same seed must give the same samples with every compiler.
+    Vec3 offset;
+    for (int axis = 0; axis < 3; ++axis) offset[axis] = rng.normal();
     offset = offset.norm() > 0 ? offset.normalized() : Vec3::UnitX();
-    const Vec3 p_W =
-        a + rng.uniform() * (b - a) + options.sample_distance_m * std::cbrt(rng.uniform()) * offset;
+    const double along = rng.uniform();
+    const double radius = options.sample_distance_m * std::cbrt(rng.uniform());
+    const Vec3 p_W = a + along * (b - a) + radius * offset;
 
     std::optional<double> yaw;
     if (rng.uniform() < options.facing_probability) {
