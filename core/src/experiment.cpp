@@ -7,7 +7,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -28,6 +27,7 @@
 #include "surfscout/ply.hpp"
 #include "surfscout/robot.hpp"
 #include "surfscout/scene.hpp"
+#include "surfscout/timing.hpp"
 
 namespace surfscout {
 namespace {
@@ -60,20 +60,6 @@ ParamSpecs runParamSpecs() {
           "Half-size of the cube around the start known free before sensing (the robot is there)");
   return specs;
 }
-
-double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
-/// Accumulates CPU time into a named slot for as long as it lives.
-class CpuTimer {
- public:
-  CpuTimer(std::map<std::string, double>& slots, const std::string& name)
-      : slot_(slots[name]), start_(cpuSeconds()) {}
-  ~CpuTimer() { slot_ += cpuSeconds() - start_; }
-
- private:
-  double& slot_;
-  double start_;
-};
 
 std::string formatDuration(double s) {
   std::ostringstream out;
@@ -132,7 +118,7 @@ class Mission {
       if (!poseFree(q_)) escape();
       PlanResult plan;
       {
-        CpuTimer timer(cpu_s_, "planning");
+        ScopedCpuTimer timer(cpu_s_, "planning");
         plan = planner_->plan(q_);
       }
       ++plan_calls_;
@@ -172,7 +158,7 @@ class Mission {
     seed_ = static_cast<std::uint64_t>(root.getInt("seed"));
     Rng rng(seed_);
     {
-      CpuTimer timer(cpu_s_, "scene");
+      ScopedCpuTimer timer(cpu_s_, "scene");
       scene_ = buildScene(root.getSection("scene"));
     }
     logger_->info(
@@ -191,7 +177,7 @@ class Mission {
     checker_ = registry_.create<CollisionChecker>(root.getPlugin("collision"));
     checker_->setup(robot_, *map_);
     {
-      CpuTimer timer(cpu_s_, "ground_truth");
+      ScopedCpuTimer timer(cpu_s_, "ground_truth");
       free_gt_ =
           computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W, map_->resolution());
     }
@@ -201,7 +187,7 @@ class Mission {
         free_gt_.free_volume_m3, free_gt_.structure_volume_m3, free_gt_.enclosed_volume_m3);
     markStartFree(root.getSection("run").getDouble("start_free_radius_m"));
     {
-      CpuTimer timer(cpu_s_, "ground_truth");
+      ScopedCpuTimer timer(cpu_s_, "ground_truth");
       surface_gt_ = sampleSurface(scene_.mesh_W, scene_.box_W,
                                   root.getSection("run").getDouble("ground_truth_spacing_m"));
       const SensorModel sensor = sensor_->model();
@@ -261,15 +247,15 @@ class Mission {
     const Transform T_W_C = q_.transform() * robot_.T_B_C;
     DepthImage frame;
     {
-      CpuTimer timer(cpu_s_, "sensor");
+      ScopedCpuTimer timer(cpu_s_, "sensor");
       frame = sensor_->capture(T_W_C, time_s_);
     }
     {
-      CpuTimer timer(cpu_s_, "mapping");
+      ScopedCpuTimer timer(cpu_s_, "mapping");
       map_->integrate(frame);
     }
     {
-      CpuTimer timer(cpu_s_, "surface_model");
+      ScopedCpuTimer timer(cpu_s_, "surface_model");
       surface_->integrate(frame);
     }
     ++frames_;
@@ -344,7 +330,7 @@ class Mission {
   }
 
   bool poseFree(const Pose4& q) {
-    CpuTimer timer(cpu_s_, "collision_checks");
+    ScopedCpuTimer timer(cpu_s_, "collision_checks");
     return checker_->isFree(q, UnknownPolicy::kBlocked);
   }
 
@@ -377,7 +363,7 @@ class Mission {
   }
 
   bool segmentFree(const Pose4& a, const Pose4& b) {
-    CpuTimer timer(cpu_s_, "collision_checks");
+    ScopedCpuTimer timer(cpu_s_, "collision_checks");
     return checker_->isSegmentFree(a, b, UnknownPolicy::kBlocked);
   }
 
@@ -402,7 +388,7 @@ class Mission {
   }
 
   void addCoveragePoint() {
-    CpuTimer timer(cpu_s_, "metrics");
+    ScopedCpuTimer timer(cpu_s_, "metrics");
     reconstruction_ = surface_->extract(scene_.box_W);
     coverage_ = evaluateCoverage(surface_gt_, reconstruction_,
                                  config_.root.getSection("run").getDouble("coverage_threshold_m"));
@@ -414,7 +400,7 @@ class Mission {
   }
 
   void measureExplored() {
-    CpuTimer timer(cpu_s_, "metrics");
+    ScopedCpuTimer timer(cpu_s_, "metrics");
     const std::size_t mapped = countMappedFree(
         free_gt_, [this](const Vec3& p_W) { return map_->state(p_W) == CellState::kFree; });
     explored_fraction_ =
@@ -468,7 +454,7 @@ class Mission {
     analyzer->setup();
     SurfaceAnalysis analysis;
     {
-      CpuTimer timer(cpu_s_, "analysis");
+      ScopedCpuTimer timer(cpu_s_, "analysis");
       analysis = analyzer->analyze(reconstruction_, scene_.box_W, surface_->resolution());
     }
     if (analysis.status != SurfaceAnalysis::Status::kOk) {
@@ -501,6 +487,7 @@ class Mission {
     for (const auto& [module, seconds] : planner_->moduleCpuTimes())
       cpu["planner." + module] = seconds;
     metrics["cpu_time_s"] = cpu;
+    metrics["planner_statistics"] = planner_->statistics();
     metrics["seed"] = seed_;
     metrics["git_revision"] = gitRevision();
     metrics["version"] = versionString();
@@ -538,6 +525,9 @@ class Mission {
       fs::rename(tmp, dir / "octomap.bt");
     }
     writeSurfacePly(dir / "surface.ply", reconstruction_);
+    // The whole structure, uncropped, in W: what `surfscout report` draws (docs/reports.md).
+    writeMeshPly(dir / "scene_mesh.ply", scene_.mesh_W,
+                 std::vector<Rgb>(scene_.mesh_W.vertices.size(), Rgb{170, 170, 170}));
     if (config_.root.getSection("run").getBool("analyze_at_end")) writeLowConfidence(dir);
     writeFileAtomically(dir / "metrics.json", metrics.dump(2) + "\n");
     logger_->info("results written to {}", fs::absolute(dir).string());

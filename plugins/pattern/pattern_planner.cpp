@@ -5,7 +5,6 @@
 // otherwise the branch of a sampled tree that ends nearest the waypoint.
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <optional>
 
 #include "surfscout/config.hpp"
@@ -14,11 +13,10 @@
 #include "surfscout/interfaces/sampler.hpp"
 #include "surfscout/lifecycle.hpp"
 #include "surfscout/plugin_api.hpp"
+#include "surfscout/timing.hpp"
 
 namespace surfscout {
 namespace {
-
-double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 class PatternPlanner final : public Planner {
  public:
@@ -47,13 +45,22 @@ class PatternPlanner final : public Planner {
 
   PlanResult plan(const Pose4& q_curr) override {
     lifecycle_.requireSetUp("plan");
-    const double t0 = cpuSeconds();
-    PlanResult result = next(q_curr);
-    cpu_s_["pattern"] += cpuSeconds() - t0;
+    const auto start = LatencyRecorder::Clock::now();
+    PlanResult result;
+    {
+      ScopedCpuTimer timer(cpu_s_, "pattern");
+      result = next(q_curr);
+    }
+    latency_.addSince(start);
     return result;
   }
 
   std::map<std::string, double> moduleCpuTimes() const override { return cpu_s_; }
+  std::map<std::string, double> statistics() const override {
+    auto stats = latency_.summary("plan_latency");
+    stats["pattern_waypoints"] = static_cast<double>(pattern_.size());
+    return stats;
+  }
 
  private:
   void buildPattern() {
@@ -164,6 +171,7 @@ class PatternPlanner final : public Planner {
   long long failures_ = 0;
   std::size_t skipped_ = 0;
   std::map<std::string, double> cpu_s_;
+  LatencyRecorder latency_;
 };
 
 }  // namespace

@@ -3,7 +3,6 @@
 // volume visible from it, discounted by exp(-lambda * edge length), plus its
 // parent's gain; fly the first edge of the best branch; repeat.
 #include <cmath>
-#include <ctime>
 #include <map>
 
 #include "surfscout/config.hpp"
@@ -13,11 +12,10 @@
 #include "surfscout/interfaces/volumetric_map.hpp"
 #include "surfscout/lifecycle.hpp"
 #include "surfscout/plugin_api.hpp"
+#include "surfscout/timing.hpp"
 
 namespace surfscout {
 namespace {
-
-double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 class RhNbvPlanner final : public Planner {
  public:
@@ -44,6 +42,19 @@ class RhNbvPlanner final : public Planner {
 
   PlanResult plan(const Pose4& q_curr) override {
     lifecycle_.requireSetUp("plan");
+    const auto start = LatencyRecorder::Clock::now();
+    PlanResult result = planOnce(q_curr);
+    latency_.addSince(start);
+    return result;
+  }
+
+  std::map<std::string, double> moduleCpuTimes() const override { return cpu_s_; }
+  std::map<std::string, double> statistics() const override {
+    return latency_.summary("plan_latency");
+  }
+
+ private:
+  PlanResult planOnce(const Pose4& q_curr) {
     PlanResult result;
     // Bircher's rule: keep growing while the best gain is still below the
     // threshold, up to the larger node budget.
@@ -52,17 +63,18 @@ class RhNbvPlanner final : public Planner {
     std::vector<double> gains;
     std::size_t best = 0;
     while (true) {
-      const double t0 = cpuSeconds();
-      SampleRequest request{q_curr, context_.box_W, nodes, sampler_budget_s_,
-                            UnknownPolicy::kBlocked};
-      tree = sampler_->grow(request);
-      cpu_s_["sampling"] += cpuSeconds() - t0;
+      {
+        ScopedCpuTimer timer(cpu_s_, "sampling");
+        SampleRequest request{q_curr, context_.box_W, nodes, sampler_budget_s_,
+                              UnknownPolicy::kBlocked};
+        tree = sampler_->grow(request);
+      }
       if (tree.status == SampleStatus::kNoSample) {
         result.status = PlanStatus::kFailed;
         result.message = "sampler: " + tree.message;
         return result;
       }
-      const double t1 = cpuSeconds();
+      ScopedCpuTimer timer(cpu_s_, "gain");
       gains.assign(tree.nodes.size(), 0.0);
       best = 0;
       for (std::size_t i = 1; i < tree.nodes.size(); ++i) {
@@ -74,7 +86,6 @@ class RhNbvPlanner final : public Planner {
         gains[i] = gains[node.parent] + visible * std::exp(-lambda_ * edge);
         if (gains[i] > gains[best]) best = i;
       }
-      cpu_s_["gain"] += cpuSeconds() - t1;
       if (gains[best] >= min_gain_m3_ || nodes >= max_tree_nodes_) break;
       nodes = std::min(max_tree_nodes_, 2 * nodes);
     }
@@ -104,9 +115,6 @@ class RhNbvPlanner final : public Planner {
     return result;
   }
 
-  std::map<std::string, double> moduleCpuTimes() const override { return cpu_s_; }
-
- private:
   Lifecycle lifecycle_;
   PluginChoice sampler_choice_;
   double lambda_;
@@ -119,6 +127,7 @@ class RhNbvPlanner final : public Planner {
   std::unique_ptr<Sampler> sampler_;
   long long empty_plans_ = 0;
   std::map<std::string, double> cpu_s_;
+  LatencyRecorder latency_;
 };
 
 }  // namespace

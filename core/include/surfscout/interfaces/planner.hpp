@@ -57,6 +57,9 @@ class Planner {
   virtual PlanResult plan(const Pose4& q_curr) = 0;
   /// CPU seconds spent so far per module (e.g. "sampling", "gain"), for metrics.
   virtual std::map<std::string, double> moduleCpuTimes() const = 0;
+  /// Planner-specific figures for metrics.json ("planner_statistics"), units in
+  /// the names, e.g. {"replans": 41, "replan_latency_p95_s": 0.8}.
+  virtual std::map<std::string, double> statistics() const = 0;
 };
 
 }  // namespace surfscout

@@ -1,0 +1,1 @@
+surfscout_add_plugin(surfscout_sbe SOURCES sbe_plugin.cpp inspection_explorer.cpp)
