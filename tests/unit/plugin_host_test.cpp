@@ -5,6 +5,7 @@
 
 #include "surfscout/config.hpp"
 #include "surfscout/interfaces/sampler.hpp"
+#include "surfscout/plugin_api.hpp"
 #include "surfscout/plugin_host.hpp"
 
 namespace surfscout {
@@ -62,7 +63,7 @@ TEST(PluginHost, AbiMismatchIsReportedWithBothVersions) {
   ASSERT_EQ(host.errors().size(), 1u);
   EXPECT_THAT(host.errors()[0].path, HasSubstr("libtest_abi_mismatch.so"));
   EXPECT_THAT(host.errors()[0].reason, HasSubstr("ABI version 999"));
-  EXPECT_THAT(host.errors()[0].reason, HasSubstr("core's 1"));
+  EXPECT_THAT(host.errors()[0].reason, HasSubstr("core's " + std::to_string(kPluginAbiVersion)));
 }
 
 TEST(PluginHost, MissingRegistrationSymbolIsReported) {
