@@ -64,6 +64,7 @@ include(SurfscoutPlugin)
 # Robots and other data sit in the build tree exactly where an installation puts them.
 file(COPY ${PROJECT_SOURCE_DIR}/robots DESTINATION ${SURFSCOUT_DATA_OUTPUT_DIR})
 
+add_subdirectory(report)  # first: defines SURFSCOUT_REPORT_PYTHON for the CLI
 add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(sensors)

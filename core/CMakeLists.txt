@@ -26,12 +26,14 @@ target_link_libraries(surfscout_core
 install(TARGETS surfscout_core EXPORT surfscoutTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
-add_executable(surfscout tools/surfscout_main.cpp tools/tour_command.cpp tools/eval_command.cpp)
+add_executable(surfscout tools/surfscout_main.cpp tools/tour_command.cpp tools/eval_command.cpp
+                         tools/sweep_command.cpp tools/report_command.cpp)
+target_compile_definitions(surfscout PRIVATE SURFSCOUT_REPORT_PYTHON="${SURFSCOUT_REPORT_PYTHON}")
 target_compile_options(surfscout PRIVATE ${SURFSCOUT_WARNINGS})
 target_include_directories(surfscout PRIVATE ${PROJECT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/tools)
 add_dependencies(surfscout surfscout_git_revision)
 target_link_libraries(surfscout PRIVATE surfscout_core CLI11::CLI11 nlohmann_json::nlohmann_json
-                                        spdlog::spdlog)
+                                        spdlog::spdlog yaml-cpp)
 install(TARGETS surfscout EXPORT surfscoutTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(SURFSCOUT_BUILD_TESTS)

@@ -597,8 +597,20 @@ ParamSpecs experimentSchema() {
   return specs;
 }
 
+void constructPlugins(const LoadedConfig& config, const PluginHost& host) {
+  const ParamSet& root = config.root;
+  const Registry& registry = host.registry();
+  registry.create<VolumetricMap>(root.getPlugin("map"));
+  registry.create<Sensor>(root.getPlugin("sensor"));
+  registry.create<CollisionChecker>(root.getPlugin("collision"));
+  registry.create<SurfaceModel>(root.getPlugin("surface"));
+  registry.create<SurfaceAnalyzer>(root.getPlugin("analysis"));
+  registry.create<Planner>(root.getPlugin("planner"));
+}
+
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options) {
+  constructPlugins(config, host);
   Mission mission(config, host, options);
   return mission.run();
 }

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "surfscout/tour.hpp"
+
 namespace surfscout {
 namespace {
 
@@ -51,12 +53,60 @@ double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (p - (a + t * ab)).norm();
 }
 
+/// The refinement of a planSurfaceTour problem whose node n is PathCost node
+/// node_ids[n] from sample set node_sets[n]; -1 marks q_curr and q_goal, the
+/// problem's fixed ends, which never move. Borrows constraints and path_cost.
+ViewRefinement coverRefinement(const CoverConstraints& constraints, const Pose4& q_curr,
+                               const Pose4& q_goal, const PathCost& path_cost,
+                               const std::vector<int>& node_ids, std::vector<int> node_sets) {
+  ViewRefinement refinement;
+  for (int id : node_ids) refinement.configurations.push_back(path_cost.node(id));
+  refinement.place = [&constraints, &path_cost, q_curr, q_goal, node_sets = std::move(node_sets)](
+                         int node, const Vec3& p_W) -> std::optional<Pose4> {
+    const int set = node_sets.at(node);
+    if (set < 0) return std::nullopt;
+    return coverView(p_W, constraints.clusters[set], constraints.options, path_cost.map(),
+                     path_cost.checker(), constraints.sensor, q_curr, q_goal,
+                     constraints.r_search_W);
+  };
+  refinement.travel = [&checker = path_cost.checker()](const Pose4& a, const Pose4& b) {
+    return checker.isSegmentFree(a, b, UnknownPolicy::kBlocked) ? (b.p_W - a.p_W).norm() : kInf;
+  };
+  return refinement;
+}
+
+/// The PathCost nodes along a refined tour (moved configurations are added as
+/// new nodes), or empty when the solver broke the contract: an invalid tour,
+/// `refined` not aligned with `order`, or a fixed end moved.
+std::vector<int> refinedRoute(const TourProblem& problem, const TourResult& result,
+                              PathCost& path_cost, const std::vector<int>& node_ids) {
+  if (result.status == TourStatus::kInvalid || result.refined.size() != result.order.size() ||
+      checkTour(problem, result.order)) {
+    return {};
+  }
+  std::vector<int> route;
+  for (std::size_t k = 0; k < result.order.size(); ++k) {
+    const int node = result.order[k];
+    const Pose4& original = path_cost.node(node_ids[node]);
+    const Pose4& q = result.refined[k];
+    if (q.p_W == original.p_W && q.yaw_rad == original.yaw_rad) {
+      route.push_back(node_ids[node]);
+    } else if (node == problem.start || node == problem.end) {
+      return {};
+    } else {
+      route.push_back(path_cost.addNode(q));
+    }
+  }
+  return route;
+}
+
 /// Shared by planSurfaceTour (one set per cluster, GTSP) and orderViews (one
 /// set per view, plain TSP so TSP-only solvers work too); lazy evaluation as
 /// planSurfaceTour documents.
 InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
                          const std::vector<std::vector<Pose4>>& sets, bool clustered,
-                         TourSolver& solver, PathCost& path_cost, double budget_s) {
+                         const CoverConstraints* constraints, TourSolver& solver,
+                         PathCost& path_cost, double budget_s) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -150,16 +200,55 @@ InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
 
     tour.status = learned ? TourStatus::kTimeout : result.status;
     tour.message = result.message;
+    // The tour as PathCost nodes and the set each visited node belongs to.
+    std::vector<int> route;
+    std::vector<int> sources;
+    for (int n : result.order) {
+      route.push_back(ids[active[n]]);
+      sources.push_back(set_of[active[n]]);
+    }
+    if (constraints && !learned && remainingS() > 0) {
+      std::vector<int> node_ids;
+      std::vector<int> node_sets;
+      for (int c : active) {
+        node_ids.push_back(ids[c]);
+        node_sets.push_back(set_of[c]);
+      }
+      problem.refinement =
+          coverRefinement(*constraints, q_curr, q_goal, path_cost, node_ids, std::move(node_sets));
+      const TourResult refined = solver.solve(problem, remainingS());
+      if (!refined.refined.empty()) {
+        double unrefined_m = 0;
+        for (std::size_t k = 1; k < route.size(); ++k) {
+          unrefined_m += path_cost.cost(route[k - 1], route[k]);
+        }
+        std::vector<int> refined_route = refinedRoute(problem, refined, path_cost, node_ids);
+        double refined_m = refined_route.empty() ? kInf : 0;
+        for (std::size_t k = 1; k < refined_route.size(); ++k) {
+          refined_m += path_cost.cost(refined_route[k - 1], refined_route[k]);
+        }
+        std::ostringstream note;
+        if (refined_m <= unrefined_m) {
+          route = std::move(refined_route);
+          sources.clear();
+          for (int n : refined.order) sources.push_back(set_of[active[n]]);
+          tour.status = refined.status;
+          note << refined.message;
+        } else {
+          note << "refined tour rejected (" << refined_m << " m with paths, unrefined "
+               << unrefined_m << " m): " << refined.message;
+        }
+        tour.message = note.str();
+      }
+    }
     tour.waypoints.push_back(q_curr);
-    for (std::size_t k = 1; k < result.order.size(); ++k) {
-      const int u = active[result.order[k - 1]];
-      const int v = active[result.order[k]];
-      const std::vector<Pose4> leg = path_cost.path(ids[u], ids[v]);
+    for (std::size_t k = 1; k < route.size(); ++k) {
+      const std::vector<Pose4> leg = path_cost.path(route[k - 1], route[k]);
       tour.waypoints.insert(tour.waypoints.end(), leg.begin() + 1, leg.end());
-      tour.cost_m += path_cost.cost(ids[u], ids[v]);
-      if (k + 1 < result.order.size()) {
-        tour.views.push_back(path_cost.node(ids[v]));
-        tour.view_sources.push_back(set_of[v]);
+      tour.cost_m += path_cost.cost(route[k - 1], route[k]);
+      if (k + 1 < route.size()) {
+        tour.views.push_back(path_cost.node(route[k]));
+        tour.view_sources.push_back(sources[k]);
       }
     }
     for (std::size_t k = 0; k < sets.size(); ++k) {
@@ -295,6 +384,30 @@ std::vector<SurfaceCluster> clusterSurfacePoints(const std::vector<SurfacePoint>
 
 // ---------------------------------------------------------- 2. dual sampling
 
+std::optional<Pose4> coverView(const Vec3& p_W, const SurfaceCluster& cluster,
+                               const DualSamplingOptions& options, const VolumetricMap& map,
+                               const CollisionChecker& checker, const SensorModel& sensor,
+                               const Pose4& q_curr, const Pose4& q_goal, const Aabb& r_search_W) {
+  if (!r_search_W.contains(p_W)) return std::nullopt;
+  const double detour_budget_m = options.max_detour_ratio * (q_goal.p_W - q_curr.p_W).norm();
+  if ((p_W - q_curr.p_W).norm() + (q_goal.p_W - p_W).norm() > detour_budget_m) {
+    return std::nullopt;
+  }
+  const std::optional<double> yaw = yawCentering(p_W, cluster.p_W, sensor);
+  if (!yaw) return std::nullopt;
+  const Pose4 q{p_W, *yaw};
+  const Transform T_W_C = q.transform() * sensor.T_B_C;
+  if (!sensor.inFrustum(T_W_C.inverse() * cluster.p_W)) return std::nullopt;
+  const Vec3 camera_W = T_W_C.translation();
+  const double cos_incidence = std::cos(degToRad(options.min_incidence_deg));
+  if ((camera_W - cluster.p_W).normalized().dot(cluster.normal_W.normalized()) <= cos_incidence) {
+    return std::nullopt;
+  }
+  if (!checker.isFree(q, UnknownPolicy::kBlocked)) return std::nullopt;
+  if (!lineOfSightFree(map, camera_W, cluster.p_W)) return std::nullopt;
+  return q;
+}
+
 std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
                                      const DualSamplingOptions& options, const VolumetricMap& map,
                                      const CollisionChecker& checker, const SensorModel& sensor,
@@ -314,7 +427,6 @@ std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
   const auto [e1, e2] = basisAround(n);
   const double r0_3 = std::pow(sensor.min_range_m, 3);
   const double r1_3 = std::pow(sensor.max_range_m, 3);
-  const double detour_budget_m = options.max_detour_ratio * (q_goal.p_W - q_curr.p_W).norm();
 
   std::vector<Pose4> samples;
   for (int attempt = 0; attempt < options.max_attempts &&
@@ -327,20 +439,10 @@ std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
     const double phi = rng.uniform(0.0, 2 * std::numbers::pi);
     const double r = std::cbrt(rng.uniform(r0_3, r1_3));
     const Vec3 dir = cos_a * n + sin_a * (std::cos(phi) * e1 + std::sin(phi) * e2);
-    const Vec3 p_W = cluster.p_W + r * dir;
-
-    if (!r_search_W.contains(p_W)) continue;
-    if ((p_W - q_curr.p_W).norm() + (q_goal.p_W - p_W).norm() > detour_budget_m) continue;
-    const std::optional<double> yaw = yawCentering(p_W, cluster.p_W, sensor);
-    if (!yaw) continue;
-    const Pose4 q{p_W, *yaw};
-    const Transform T_W_C = q.transform() * sensor.T_B_C;
-    if (!sensor.inFrustum(T_W_C.inverse() * cluster.p_W)) continue;
-    const Vec3 camera_W = T_W_C.translation();
-    if ((camera_W - cluster.p_W).normalized().dot(n) <= cos_incidence) continue;
-    if (!checker.isFree(q, UnknownPolicy::kBlocked)) continue;
-    if (!lineOfSightFree(map, camera_W, cluster.p_W)) continue;
-    samples.push_back(q);
+    if (auto q = coverView(cluster.p_W + r * dir, cluster, options, map, checker, sensor, q_curr,
+                           q_goal, r_search_W)) {
+      samples.push_back(*q);
+    }
   }
   return samples;
 }
@@ -595,7 +697,21 @@ std::optional<std::vector<Vec3>> PathCost::searchCells(const Pose4& a, const Pos
 InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
                                const std::vector<std::vector<Pose4>>& samples_per_cluster,
                                TourSolver& solver, PathCost& path_cost, double budget_s) {
-  return solveTour(q_curr, q_goal, samples_per_cluster, true, solver, path_cost, budget_s);
+  return solveTour(q_curr, q_goal, samples_per_cluster, true, nullptr, solver, path_cost, budget_s);
+}
+
+InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
+                               const std::vector<std::vector<Pose4>>& samples_per_cluster,
+                               const CoverConstraints& constraints, TourSolver& solver,
+                               PathCost& path_cost, double budget_s) {
+  if (constraints.clusters.size() != samples_per_cluster.size()) {
+    throw std::invalid_argument("planSurfaceTour: CoverConstraints::clusters has " +
+                                std::to_string(constraints.clusters.size()) + " clusters for " +
+                                std::to_string(samples_per_cluster.size()) +
+                                " sample sets; there must be one per set");
+  }
+  return solveTour(q_curr, q_goal, samples_per_cluster, true, &constraints, solver, path_cost,
+                   budget_s);
 }
 
 InspectionTour orderViews(const Pose4& q_curr, const Pose4& q_goal, const std::vector<Pose4>& views,
@@ -603,7 +719,7 @@ InspectionTour orderViews(const Pose4& q_curr, const Pose4& q_goal, const std::v
   std::vector<std::vector<Pose4>> sets;
   sets.reserve(views.size());
   for (const Pose4& q : views) sets.push_back({q});
-  return solveTour(q_curr, q_goal, sets, false, solver, path_cost, budget_s);
+  return solveTour(q_curr, q_goal, sets, false, nullptr, solver, path_cost, budget_s);
 }
 
 // ----------------------------------------------------------- frontier part

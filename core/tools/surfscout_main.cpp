@@ -1,4 +1,4 @@
-// The surfscout command line: plugins, validate, run.
+// The surfscout command line: plugins, validate, run, sweep, report.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -9,12 +9,14 @@
 #include <sstream>
 
 #include "eval_command.hpp"
+#include "report_command.hpp"
 #include "surfscout/config.hpp"
 #include "surfscout/experiment.hpp"
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/registry.hpp"
 #include "surfscout/robot.hpp"
 #include "surfscout/scene.hpp"
+#include "sweep_command.hpp"
 #include "tour_command.hpp"
 
 namespace {
@@ -177,7 +179,20 @@ int main(int argc, char** argv) {
   surfscout::EvalOptions eval_options;
   auto* eval = surfscout::addEvalSubcommand(app, eval_options);
 
-  CLI11_PARSE(app, argc, argv);
+  surfscout::ReportOptions report_options;
+  auto* report = surfscout::addReportSubcommand(app, report_options);
+
+  surfscout::SweepOptions sweep_options;
+  auto* sweep = surfscout::addSweepSubcommand(app, sweep_options);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" with exit code 0; every real usage
+    // error is bad input like any other: exit 2.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
 
   try {
     if (plugins->parsed()) return cmdPlugins(as_json);
@@ -185,6 +200,8 @@ int main(int argc, char** argv) {
       return surfscout::runTourCommand(tour_solver, tour_file, tour_seed, tour_budget_s);
     }
     if (eval->parsed()) return surfscout::runEvalCommand(eval_options);
+    if (report->parsed()) return surfscout::runReportCommand(report_options);
+    if (sweep->parsed()) return surfscout::runSweepCommand(sweep_options);
     surfscout::PluginHost host;
     host.loadDefaultPaths();
     reportLoadErrors(host);
@@ -192,6 +209,7 @@ int main(int argc, char** argv) {
     if (validate->parsed()) {
       const auto config =
           surfscout::loadConfig(validate_file, parseOverrides(validate_sets, {}), schema, host);
+      surfscout::constructPlugins(config, host);
       const auto& root = config.root;
       std::cout << validate_file << ": OK (planner " << root.getPlugin("planner").type << ", map "
                 << root.getPlugin("map").type << ", sensor " << root.getPlugin("sensor").type
@@ -221,6 +239,9 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const surfscout::RegistryError& e) {
     std::cerr << "plugin error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const surfscout::ParamError& e) {
+    std::cerr << "config error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

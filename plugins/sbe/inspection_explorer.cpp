@@ -117,6 +117,10 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
         .real("surface_gain_m3_per_point", 0.5, 0.0, 1e6, "m^3",
               "Goal gain of each visible low-confidence surface point, counted as unknown "
               "volume (0 = unknown volume only, the paper's Eq. 1)")
+        .integer("surface_goal_clusters", 20, 0, 100000, "",
+                 "Goal candidates also include views of this many nearest low-confidence "
+                 "clusters (0 = tree nodes only)")
+        .integer("surface_goal_samples", 3, 1, 1000, "", "Views drawn per such cluster")
         .real("local_region_m", 16.0, 1.0, 1000.0, "m",
               "Edge of the cube around the robot the surface analysis runs on")
         .real("min_incidence_deg", 60.0, 1.0, 90.0, "deg",
@@ -128,7 +132,10 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
         .integer("dual_max_attempts", 300, 1, 1000000, "", "Dual-sampling draws per cluster")
         .real("max_detour_ratio", 1.5, 1.0, 100.0, "",
               "Dual samples with |q_curr q| + |q q_goal| above this times |q_curr q_goal| are "
-              "rejected");
+              "rejected")
+        .real("min_detour_allowance_m", 8.0, 0.0, 1000.0, "m",
+              "... but a detour of this much over the direct distance is always allowed (0 = "
+              "the paper's bound alone, which rejects nearly everything when the goal is near)");
   }
   return specs;
 }
@@ -164,6 +171,8 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
   if (with_surface) {
     o.local_region_m = p.getDouble("local_region_m");
     o.surface_gain_m3_per_point = p.getDouble("surface_gain_m3_per_point");
+    o.surface_goal_clusters = static_cast<int>(p.getInt("surface_goal_clusters"));
+    o.surface_goal_samples = static_cast<int>(p.getInt("surface_goal_samples"));
     o.dual.min_incidence_deg = p.getDouble("min_incidence_deg");
     o.clustering.cluster_distance_m = p.getDouble("cluster_distance_m");
     o.clustering.cluster_angle_deg = p.getDouble("cluster_angle_deg");
@@ -171,6 +180,7 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     o.dual.samples_per_cluster = static_cast<int>(p.getInt("samples_per_cluster"));
     o.dual.max_attempts = static_cast<int>(p.getInt("dual_max_attempts"));
     o.dual.max_detour_ratio = p.getDouble("max_detour_ratio");
+    o.min_detour_allowance_m = p.getDouble("min_detour_allowance_m");
   }
   if (o.max_goal_tree_nodes < o.goal_tree_nodes) {
     throw ParamError(p.owner + ".max_goal_tree_nodes = " + std::to_string(o.max_goal_tree_nodes) +
@@ -410,44 +420,79 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::goalInRegion(
     if (gain_region_W.contains(goal_clusters_[c].p_W)) targets.push_back(c);
   }
   const double cos_incidence = cosIncidence();
+  struct Candidate {
+    Pose4 q;
+    double score = 0;
+    bool in_tree = true;  // else a dual sample: reachability still unchecked
+    std::vector<std::size_t> seen;
+  };
+  // Gain (Eq. 1), with the visible low-confidence surface counted as volume
+  // (surface_gain_m3_per_point); candidates that see less than min_gain_m3
+  // are not worth flying to.
+  const auto score = [&](const Pose4& q, double distance_m, bool in_tree,
+                         std::vector<Candidate>& out) {
+    Candidate c{q, 0, in_tree, {}};
+    double gain = context_.map->visibleUnknownVolume(q, context_.sensor, gain_region_W);
+    for (const std::size_t t : targets) {
+      if (!seesSurface(q, goal_clusters_[t], cos_incidence, context_.sensor, *context_.map))
+        continue;
+      c.seen.push_back(t);
+      gain += options_.surface_gain_m3_per_point *
+              static_cast<double>(goal_clusters_[t].members.size());
+    }
+    if (gain < options_.min_gain_m3) return;
+    const double d_e = toward_W ? (q.p_W - *toward_W).norm() : 0.0;
+    c.score = gain * std::exp(-options_.lambda * (distance_m + d_e));
+    out.push_back(std::move(c));
+  };
+
+  std::vector<Candidate> candidates;
+  // Views of the nearest low-confidence clusters join the tree's nodes: the
+  // tree rarely grows round a structure to the faces nobody has seen closely,
+  // and the straight distance stands in for D_T (the winner's path is checked).
+  std::vector<std::size_t> nearest = targets;
+  std::sort(nearest.begin(), nearest.end(), [&](std::size_t a, std::size_t b) {
+    return (goal_clusters_[a].p_W - q_curr.p_W).squaredNorm() <
+           (goal_clusters_[b].p_W - q_curr.p_W).squaredNorm();
+  });
+  nearest.resize(std::min<std::size_t>(nearest.size(), options_.surface_goal_clusters));
+  DualSamplingOptions dual = options_.dual;
+  dual.samples_per_cluster = options_.surface_goal_samples;
+  dual.max_detour_ratio = std::numeric_limits<double>::max();  // no goal to detour from yet
+  for (const std::size_t t : nearest) {
+    const Pose4 target{goal_clusters_[t].p_W, 0.0};
+    for (const Pose4& q :
+         sampleCoverRegion(goal_clusters_[t], dual, *context_.map, *context_.checker,
+                           context_.sensor, q_curr, target, gain_region_W, rng_))
+      score(q, (q.p_W - q_curr.p_W).norm(), false, candidates);
+  }
+
   int nodes = options_.goal_tree_nodes;
+  std::optional<PathCost> cost;
   while (true) {
     const SampleTree tree = sampler_->grow(SampleRequest{
         q_curr, gain_region_W, nodes, options_.sampler_budget_s, UnknownPolicy::kBlocked});
     if (tree.status == SampleStatus::kNoSample) return std::nullopt;
-    // Gain (Eq. 1) over the nodes that see enough to be worth flying to; the
-    // visible low-confidence surface counts as volume (surface_gain_m3_per_point).
-    double best_score = -1;
-    std::size_t best = 0;
-    std::vector<std::size_t> best_seen;
-    for (std::size_t i = 1; i < tree.nodes.size(); ++i) {
-      const TreeNode& node = tree.nodes[i];
-      double gain = context_.map->visibleUnknownVolume(node.q, context_.sensor, gain_region_W);
-      std::vector<std::size_t> seen;
-      for (const std::size_t c : targets) {
-        if (!seesSurface(node.q, goal_clusters_[c], cos_incidence, context_.sensor, *context_.map))
-          continue;
-        seen.push_back(c);
-        gain += options_.surface_gain_m3_per_point *
-                static_cast<double>(goal_clusters_[c].members.size());
+    std::vector<Candidate> all = candidates;
+    for (std::size_t i = 1; i < tree.nodes.size(); ++i)
+      score(tree.nodes[i].q, tree.nodes[i].path_length_m, true, all);
+    std::stable_sort(all.begin(), all.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    for (const Candidate& c : all) {
+      if (!c.in_tree) {
+        if (!cost) cost.emplace(*context_.map, *context_.checker, options_.path_cost);
+        const int from = cost->addNode(q_curr);
+        if (!std::isfinite(cost->cost(from, cost->addNode(c.q)))) continue;
       }
-      if (gain < options_.min_gain_m3) continue;
-      const double d_e = toward_W ? (node.q.p_W - *toward_W).norm() : 0.0;
-      const double score = gain * std::exp(-options_.lambda * (node.path_length_m + d_e));
-      if (score > best_score) {
-        best_score = score;
-        best = i;
-        best_seen = std::move(seen);
-      }
-    }
-    if (best > 0) {
       Goal goal;
-      goal.q = tree.nodes[best].q;
-      for (const std::size_t c : best_seen) goal.surface_targets_W.push_back(goal_clusters_[c].p_W);
+      goal.q = c.q;
+      for (const std::size_t t : c.seen) goal.surface_targets_W.push_back(goal_clusters_[t].p_W);
+      if (!c.in_tree) ++counts_["surface_goals"];
       return goal;
     }
     if (nodes >= options_.max_goal_tree_nodes) return std::nullopt;
     nodes = std::min(options_.max_goal_tree_nodes, 2 * nodes);
+    candidates.clear();  // already found unreachable or below the threshold
   }
 }
 
@@ -624,11 +669,18 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
   if (analyzer_) {
     std::vector<SurfaceCluster> candidates = surfaceClusters(q_curr, goal.r_search_W);
     std::vector<std::vector<Pose4>> samples;
+    // The detour bound with its floor: max(ratio d_dir, d_dir + allowance).
+    DualSamplingOptions dual = options_.dual;
+    const double d_dir = (goal.q.p_W - q_curr.p_W).norm();
+    if (d_dir > 0) {
+      dual.max_detour_ratio =
+          std::max(dual.max_detour_ratio, (d_dir + options_.min_detour_allowance_m) / d_dir);
+    }
     {
       ScopedCpuTimer timer(cpu_s_, "clustering_sampling");
       for (SurfaceCluster& cluster : candidates) {
-        std::vector<Pose4> s = sampleCoverRegion(cluster, options_.dual, map, checker, sensor,
-                                                 q_curr, goal.q, goal.r_search_W, rng_);
+        std::vector<Pose4> s = sampleCoverRegion(cluster, dual, map, checker, sensor, q_curr,
+                                                 goal.q, goal.r_search_W, rng_);
         if (s.empty()) continue;
         samples.push_back(std::move(s));
         clusters.push_back(std::move(cluster));
@@ -637,8 +689,9 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
     counts_["surface_clusters"] += static_cast<double>(clusters.size());
     if (!clusters.empty()) {
       ScopedCpuTimer timer(cpu_s_, "gtsp");
-      const InspectionTour tour =
-          planSurfaceTour(q_curr, goal.q, samples, *gtsp_, cost, options_.tour_budget_s);
+      const InspectionTour tour = planSurfaceTour(
+          q_curr, goal.q, samples, CoverConstraints{clusters, dual, sensor, goal.r_search_W},
+          *gtsp_, cost, options_.tour_budget_s);
       if (tour.status == TourStatus::kInvalid) return false;
       surface_views = tour.views;
       surface_path = tour.waypoints;

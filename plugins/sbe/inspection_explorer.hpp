@@ -39,6 +39,9 @@ struct ExplorerOptions {
   double sampler_budget_s = 5.0;
   double min_gain_m3 = 0.5;
   double surface_gain_m3_per_point = 0.5;
+  int surface_goal_clusters = 20;
+  int surface_goal_samples = 3;
+  double min_detour_allowance_m = 8.0;
   int front_threshold = 100;  // θ_front
   double surface_region_distance_m = 1.0;
   double frontier_point_spacing_m = 1.5;

@@ -21,10 +21,10 @@ case "$case_name" in
     python3 - "$work/p.json" <<'PY' || exit 1
 import json, sys
 d = json.load(open(sys.argv[1]))
-want = {"planner": {"rh_nbv", "pattern"}, "sampler": {"rrt", "ompl_rrt"},
+want = {"planner": {"rh_nbv", "pattern", "sbe", "online_insp"}, "sampler": {"rrt", "ompl_rrt"},
         "volumetric_map": {"octomap"}, "sensor": {"depth_camera"}, "collision_checker": {"fcl"},
         "surface_model": {"tsdf"}, "surface_analyzer": {"poisson"},
-        "tour_solver": {"two_opt", "gtsp_two_opt"}}
+        "tour_solver": {"two_opt", "gtsp_two_opt", "nlopt_refined"}}
 for interface, names in want.items():
     have = {p["name"] for p in d["interfaces"][interface]}
     missing = names - have
@@ -65,6 +65,17 @@ PY
     "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set planner.lambda > "$work/out" 2>&1
     [ $? -eq 2 ] || fail "malformed --set must exit 2"
     grep -q "expected key.path=value" "$work/out" || fail "malformed --set message"
+    # A rule across two keys, checked by the plugin's constructor: validate
+    # builds every plugin, so it fails there, and run fails before writing.
+    "$bin" validate "$src/configs/quick_sbe.yaml" --set planner.goal_tree_nodes=50 \
+      --set planner.max_goal_tree_nodes=20 > "$work/out" 2>&1
+    [ $? -eq 2 ] || fail "cross-parameter rule must exit 2"
+    grep -q "planner.max_goal_tree_nodes = 20: must be >= goal_tree_nodes (50)" "$work/out" \
+      || { cat "$work/out"; fail "cross-parameter message"; }
+    "$bin" run "$src/configs/quick_sbe.yaml" --set planner.goal_tree_nodes=50 \
+      --set planner.max_goal_tree_nodes=20 --out "$work/r" > "$work/out" 2>&1
+    [ $? -eq 2 ] || fail "run with a cross-parameter error must exit 2"
+    [ ! -e "$work/r" ] || fail "run wrote results despite the error"
     ;;
   bad_mesh)
     "$bin" run "$src/configs/quick_rh_nbv.yaml" --set scene.mesh=/nonexistent/mesh.dae \

@@ -97,6 +97,22 @@ double length(const std::vector<Pose4>& path) {
   return total;
 }
 
+/// Tour solver plugin `name` with its defaults, from the build's plugin folder.
+std::unique_ptr<TourSolver> loadSolver(PluginHost& host, const std::string& name) {
+  for (const char* library : {"libsurfscout_two_opt.so", "libsurfscout_gtsp_two_opt.so",
+                              "libsurfscout_nlopt_refined.so"}) {
+    const auto path = std::filesystem::path(SURFSCOUT_PLUGIN_DIR) / library;
+    if (!host.loadLibrary(path)) {
+      ADD_FAILURE() << path << ": " << host.errors().back().reason;
+      return nullptr;
+    }
+  }
+  auto solver = host.registry().create<TourSolver>(
+      defaultChoice(host.registry(), TourSolver::kInterfaceName, name));
+  solver->setup(Rng(1));
+  return solver;
+}
+
 /// A known-free box, 12 x 6 x 3 m at 0.3 m.
 class Room : public testing::Test {
  protected:
@@ -105,19 +121,7 @@ class Room : public testing::Test {
     map_.fill(box_, CellState::kFree);
   }
 
-  std::unique_ptr<TourSolver> solver(const std::string& name) {
-    for (const char* library : {"libsurfscout_two_opt.so", "libsurfscout_gtsp_two_opt.so"}) {
-      const auto path = std::filesystem::path(SURFSCOUT_PLUGIN_DIR) / library;
-      if (!host_.loadLibrary(path)) {
-        ADD_FAILURE() << path << ": " << host_.errors().back().reason;
-        return nullptr;
-      }
-    }
-    auto solver = host_.registry().create<TourSolver>(
-        defaultChoice(host_.registry(), TourSolver::kInterfaceName, name));
-    solver->setup(Rng(1));
-    return solver;
-  }
+  std::unique_ptr<TourSolver> solver(const std::string& name) { return loadSolver(host_, name); }
 
   /// Occupied slab x in [5.7, 6.3] across the room, with a door 1.2 m wide
   /// from y = door_y_m, z in [0.6, 2.4] unless closed.
@@ -349,6 +353,35 @@ TEST_F(WallFace, NothingOutsideTheSearchRegionOrTheDetourBound) {
   EXPECT_TRUE(sample(box_).empty());
 }
 
+TEST_F(WallFace, CoverViewAcceptsTheSamplesAndNothingTheyAvoid) {
+  const auto samples = sample(box_);
+  ASSERT_FALSE(samples.empty());
+  const DualSamplingOptions options;
+  for (const Pose4& q : samples) {
+    const auto view =
+        coverView(q.p_W, cluster_, options, map_, checker_, sensor_, q_curr_, q_goal_, box_);
+    ASSERT_TRUE(view);
+    EXPECT_EQ(view->yaw_rad, q.yaw_rad);
+  }
+  const Vec3 in_front(9, 10, 5);
+  EXPECT_TRUE(
+      coverView(in_front, cluster_, options, map_, checker_, sensor_, q_curr_, q_goal_, box_));
+  // Behind the wall, outside the search region, beyond the range.
+  EXPECT_FALSE(coverView(Vec3(14, 10, 5), cluster_, options, map_, checker_, sensor_, q_curr_,
+                         q_goal_, box_));
+  EXPECT_FALSE(coverView(in_front, cluster_, options, map_, checker_, sensor_, q_curr_, q_goal_,
+                         Aabb{Vec3(0, 0, 0), Vec3(8, 20, 10)}));
+  EXPECT_FALSE(coverView(Vec3(3.5, 10, 5), cluster_, options, map_, checker_, sensor_, q_curr_,
+                         q_goal_, box_));
+  // At 76 deg incidence, with ends far apart so the detour bound allows it.
+  const Pose4 q_a{Vec3(11, 2, 5), 0.0};
+  const Pose4 q_b{Vec3(11, 18, 5), 0.0};
+  EXPECT_TRUE(
+      coverView(Vec3(11, 8.5, 5), cluster_, options, map_, checker_, sensor_, q_a, q_b, box_));
+  EXPECT_FALSE(
+      coverView(Vec3(11, 6, 5), cluster_, options, map_, checker_, sensor_, q_a, q_b, box_));
+}
+
 TEST_F(WallFace, SameSeedSameSamples) {
   const auto a = sample(box_, 9);
   const auto b = sample(box_, 9);
@@ -357,6 +390,86 @@ TEST_F(WallFace, SameSeedSameSamples) {
     EXPECT_EQ(a[k].p_W, b[k].p_W);
     EXPECT_EQ(a[k].yaw_rad, b[k].yaw_rad);
   }
+}
+
+/// Five clusters along the wall face between q_curr (5, 2, 5) and q_goal
+/// (5, 18, 5), alternately low and high, with their sample sets.
+class WallTour : public WallFace {
+ protected:
+  WallTour() {
+    q_curr_ = Pose4{Vec3(5, 2, 5), 0.0};
+    q_goal_ = Pose4{Vec3(5, 18, 5), 0.0};
+    constraints_.sensor = sensor_;
+    constraints_.r_search_W = box_;
+    for (int k = 0; k < 5; ++k) {
+      SurfaceCluster cluster;
+      cluster.p_W = Vec3(12, 4 + 3 * k, k % 2 == 0 ? 4 : 7);
+      cluster.normal_W = -Vec3::UnitX();
+      Rng rng(k + 1);
+      sets_.push_back(sampleCoverRegion(cluster, constraints_.options, map_, checker_, sensor_,
+                                        q_curr_, q_goal_, box_, rng));
+      constraints_.clusters.push_back(cluster);
+    }
+  }
+
+  CoverConstraints constraints_;
+  std::vector<std::vector<Pose4>> sets_;
+  PluginHost host_;
+};
+
+TEST_F(WallTour, RefinedViewsShortenTheTourAndStillCoverTheirClusters) {
+  auto gtsp = loadSolver(host_, "gtsp_two_opt");
+  auto refining = loadSolver(host_, "nlopt_refined");
+  ASSERT_TRUE(gtsp && refining);
+  PathCost plain_cost(map_, checker_);
+  const InspectionTour plain =
+      planSurfaceTour(q_curr_, q_goal_, sets_, *gtsp, plain_cost, kBudgetS);
+  PathCost refined_cost(map_, checker_);
+  const InspectionTour refined =
+      planSurfaceTour(q_curr_, q_goal_, sets_, constraints_, *refining, refined_cost, kBudgetS);
+  ASSERT_NE(plain.status, TourStatus::kInvalid) << plain.message;
+  ASSERT_NE(refined.status, TourStatus::kInvalid) << refined.message;
+  EXPECT_EQ(refined.view_sources, plain.view_sources);
+  EXPECT_LT(refined.cost_m, 0.95 * plain.cost_m) << refined.message;
+  EXPECT_NEAR(length(refined.waypoints), refined.cost_m, 1e-9);
+  EXPECT_EQ(refined.waypoints.front().p_W, q_curr_.p_W);
+  EXPECT_EQ(refined.waypoints.back().p_W, q_goal_.p_W);
+  for (std::size_t k = 1; k < refined.waypoints.size(); ++k) {
+    EXPECT_TRUE(checker_.isSegmentFree(refined.waypoints[k - 1], refined.waypoints[k],
+                                       UnknownPolicy::kBlocked));
+  }
+  ASSERT_EQ(refined.views.size(), 5u);
+  for (std::size_t k = 0; k < refined.views.size(); ++k) {
+    const Pose4& q = refined.views[k];
+    const SurfaceCluster& cluster = constraints_.clusters[refined.view_sources[k]];
+    const auto view = coverView(q.p_W, cluster, constraints_.options, map_, checker_, sensor_,
+                                q_curr_, q_goal_, box_);
+    ASSERT_TRUE(view) << "view " << k << " left its cover region";
+    EXPECT_EQ(view->yaw_rad, q.yaw_rad);
+    EXPECT_TRUE(seesPoint(q, cluster.p_W, sensor_, map_));
+  }
+}
+
+TEST_F(WallTour, ConstraintsChangeNothingForASolverThatDoesNotRefine) {
+  auto gtsp = loadSolver(host_, "gtsp_two_opt");
+  ASSERT_TRUE(gtsp);
+  PathCost plain_cost(map_, checker_);
+  const InspectionTour plain =
+      planSurfaceTour(q_curr_, q_goal_, sets_, *gtsp, plain_cost, kBudgetS);
+  PathCost constrained_cost(map_, checker_);
+  const InspectionTour constrained =
+      planSurfaceTour(q_curr_, q_goal_, sets_, constraints_, *gtsp, constrained_cost, kBudgetS);
+  ASSERT_NE(constrained.status, TourStatus::kInvalid) << constrained.message;
+  EXPECT_EQ(constrained.view_sources, plain.view_sources);
+  EXPECT_EQ(constrained.cost_m, plain.cost_m);
+  ASSERT_EQ(constrained.views.size(), plain.views.size());
+  for (std::size_t k = 0; k < plain.views.size(); ++k) {
+    EXPECT_EQ(constrained.views[k].p_W, plain.views[k].p_W);
+  }
+  constraints_.clusters.pop_back();
+  EXPECT_THROW(
+      planSurfaceTour(q_curr_, q_goal_, sets_, constraints_, *gtsp, constrained_cost, kBudgetS),
+      std::invalid_argument);
 }
 
 // ------------------------------------------------------------- path costs

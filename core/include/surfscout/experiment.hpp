@@ -35,6 +35,12 @@ struct RunOutcome {
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options);
 
+/// Constructs every plugin the config chooses (map, sensor, collision,
+/// surface, analysis, planner) without setting any up, so that rules across a
+/// plugin's parameters, which its constructor checks (ParamError), fail at
+/// `surfscout validate` and before a run starts rather than midway.
+void constructPlugins(const LoadedConfig& config, const PluginHost& host);
+
 /// Writes `text` to `file` through a temporary file and a rename, so readers
 /// never see a half-written file.
 void writeFileAtomically(const std::filesystem::path& file, const std::string& text);

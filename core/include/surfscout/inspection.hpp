@@ -96,15 +96,26 @@ struct DualSamplingOptions {
   double max_detour_ratio = 1.5;  // |q_curr q| + |q q_goal| <= ratio * |q_curr q_goal|
 };
 
+/// The view of `cluster` with the body at p_W, when p_W is in its cover
+/// region: the yaw is yawCentering's, and the configuration must lie in
+/// r_search_W, meet the detour bound, see the point inside the frustum at an
+/// incidence below min_incidence_deg (both measured from the camera, not the
+/// body), be free (UnknownPolicy::kBlocked) and have a free line of sight.
+/// nullopt when any check fails. The checks of sampleCoverRegion and of tour
+/// refinement (planSurfaceTour with CoverConstraints). Options are not
+/// validated here.
+std::optional<Pose4> coverView(const Vec3& p_W, const SurfaceCluster& cluster,
+                               const DualSamplingOptions& options, const VolumetricMap& map,
+                               const CollisionChecker& checker, const SensorModel& sensor,
+                               const Pose4& q_curr, const Pose4& q_goal, const Aabb& r_search_W);
+
 /// Uniform samples of the cover region of `cluster` (IV.D step 2): body
 /// positions drawn uniformly in volume in the cone of half-angle
 /// min_incidence_deg about the cluster normal, between the sensor's min and
-/// max range from the cluster point; the yaw is yawCentering's. A draw is kept
-/// when it lies in r_search_W, meets the detour bound, sees the point inside
-/// the frustum at an incidence below min_incidence_deg (both measured from the
-/// camera, not the body), is free (UnknownPolicy::kBlocked) and has a free line
-/// of sight. Stops at samples_per_cluster accepted or max_attempts draws.
-/// Empty when nothing is feasible: the caller drops the cluster.
+/// max range from the cluster point, each kept when coverView accepts it.
+/// Stops at samples_per_cluster accepted or max_attempts draws. Empty when
+/// nothing is feasible: the caller drops the cluster. Throws
+/// std::invalid_argument for options out of range.
 std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
                                      const DualSamplingOptions& options, const VolumetricMap& map,
                                      const CollisionChecker& checker, const SensorModel& sensor,
@@ -140,6 +151,9 @@ class PathCost {
  public:
   PathCost(const VolumetricMap& map, const CollisionChecker& checker,
            const PathCostOptions& options = {});
+
+  const VolumetricMap& map() const { return map_; }
+  const CollisionChecker& checker() const { return checker_; }
 
   /// Registers a configuration; returns its id (0, 1, 2, ... in call order).
   int addNode(const Pose4& q);
@@ -223,6 +237,32 @@ struct InspectionTour {
 InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
                                const std::vector<std::vector<Pose4>>& samples_per_cluster,
                                TourSolver& solver, PathCost& path_cost, double budget_s);
+
+/// What the views of planSurfaceTour's sample sets must satisfy, so that a
+/// solver may move them (TourProblem::refinement, e.g. `nlopt_refined`): a
+/// view of set k is any configuration coverView accepts for clusters[k] with
+/// these options, the PathCost's map and checker, q_curr and q_goal.
+struct CoverConstraints {
+  std::vector<SurfaceCluster> clusters;  // one per sample set, in the same order
+  DualSamplingOptions options;
+  SensorModel sensor;
+  Aabb r_search_W;
+};
+
+/// planSurfaceTour that lets the solver move the views within `constraints`.
+/// Once the lazy rounds have settled the tour, the problem is solved once more
+/// with a ViewRefinement: `place` is coverView for the node's cluster, `travel`
+/// the straight length when isSegmentFree (UnknownPolicy::kBlocked), +infinity
+/// otherwise. When the solver returns refined configurations, they become the
+/// views; their legs are costed with path_cost (which gets them as nodes) and
+/// the refined tour is kept only when every leg has a path and it is not
+/// longer. A solver that does not refine gives the plain tour at the price of
+/// that one more solve. Throws std::invalid_argument when constraints.clusters
+/// and samples_per_cluster differ in size.
+InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
+                               const std::vector<std::vector<Pose4>>& samples_per_cluster,
+                               const CoverConstraints& constraints, TourSolver& solver,
+                               PathCost& path_cost, double budget_s);
 
 /// IV.D step 5 ordering: the open TSP path through every view from q_curr to
 /// q_goal (both fixed), costs from `path_cost`, evaluated lazily as in

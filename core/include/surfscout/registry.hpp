@@ -41,6 +41,18 @@ class Registry {
   template <class I>
   void add(std::string name, std::string doc, ParamSpecs params,
            std::function<std::unique_ptr<I>(const ParamSet&)> factory) {
+    add<I>(std::move(name), std::move(doc), std::move(params),
+           [make = std::move(factory)](const ParamSet& p, const Registry&) { return make(p); });
+  }
+
+  /// As above for plugins that build nested plugins of their own (a
+  /// ParamSpecs::plugin parameter) at construction: the factory also gets the
+  /// registry that create() is called on, which holds every loaded plugin. The
+  /// registry passed to SURFSCOUT_PLUGIN is a staging one that is gone once the
+  /// library is registered, so a factory must not capture it.
+  template <class I>
+  void add(std::string name, std::string doc, ParamSpecs params,
+           std::function<std::unique_ptr<I>(const ParamSet&, const Registry&)> factory) {
     auto typed = std::make_unique<TypedFactory<I>>();
     typed->make = std::move(factory);
     addEntry(PluginInfo{I::kInterfaceName, std::move(name), std::move(doc), std::move(params), ""},
@@ -53,7 +65,7 @@ class Registry {
   std::unique_ptr<I> create(const PluginChoice& choice) const {
     const Entry& entry = lookup(I::kInterfaceName, choice.type);
     const auto& typed = static_cast<const TypedFactory<I>&>(*entry.factory);
-    return typed.make(*choice.params);
+    return typed.make(*choice.params, *this);
   }
 
   /// nullptr when absent.
@@ -73,7 +85,7 @@ class Registry {
   };
   template <class I>
   struct TypedFactory : FactoryBase {
-    std::function<std::unique_ptr<I>(const ParamSet&)> make;
+    std::function<std::unique_ptr<I>(const ParamSet&, const Registry&)> make;
   };
   struct Entry {
     PluginInfo info;

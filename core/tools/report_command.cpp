@@ -1,0 +1,371 @@
+#include "report_command.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "surfscout/experiment.hpp"
+#include "surfscout/plugin_host.hpp"
+#include "surfscout/ply.hpp"
+#include "surfscout/sectors.hpp"
+#include "surfscout/types.hpp"
+
+namespace surfscout {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitToolFailure = 1;
+constexpr const char* kAssetsName = "report_files";
+constexpr const char* kTrajectoryHeader = "t_s,x_m,y_m,z_m,yaw_rad";
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string formatNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// A metrics value is a number, or null where the metric is undefined (NaN in
+// the run, e.g. observable coverage when nothing is observable).
+enum class Kind { kNumber, kNumberOrNull, kCount, kString };
+
+void requireKey(const json& object, const std::string& key, Kind kind, const std::string& where) {
+  if (!object.contains(key)) throw InputError(where + ": missing key '" + key + "'");
+  const json& value = object.at(key);
+  const bool ok = kind == Kind::kNumber         ? value.is_number()
+                  : kind == Kind::kNumberOrNull ? value.is_number() || value.is_null()
+                  : kind == Kind::kCount        ? value.is_number_unsigned()
+                                                : value.is_string();
+  if (!ok) {
+    const char* expected = kind == Kind::kString   ? "a string"
+                           : kind == Kind::kCount  ? "a non-negative integer"
+                           : kind == Kind::kNumber ? "a number"
+                                                   : "a number or null";
+    throw InputError(where + ": key '" + key + "' = " + value.dump() + ": must be " + expected);
+  }
+}
+
+Vec3 point3(const json& object, const std::string& key, const std::string& where) {
+  if (!object.contains(key)) throw InputError(where + ": missing key '" + key + "'");
+  const json& value = object.at(key);
+  if (!value.is_array() || value.size() != 3 ||
+      !std::all_of(value.begin(), value.end(), [](const json& v) { return v.is_number(); })) {
+    throw InputError(where + ": key '" + key + "' = " + value.dump() + ": must be 3 numbers");
+  }
+  return Vec3(value[0].get<double>(), value[1].get<double>(), value[2].get<double>());
+}
+
+json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot be read");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(file.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+/// The keys the report shows, with their types; returns the box.
+Aabb validateMetrics(const json& metrics, const fs::path& file) {
+  const std::string where = file.string();
+  if (!metrics.is_object()) throw InputError(where + ": must hold a JSON object");
+  for (const char* key : {"completion_time_s", "path_length_m", "wall_time_s"})
+    requireKey(metrics, key, Kind::kNumber, where);
+  for (const char* key :
+       {"surface_coverage", "observable_coverage", "avg_confidence", "explored_free_fraction"})
+    requireKey(metrics, key, Kind::kNumberOrNull, where);
+  for (const char* key : {"collisions", "seed"}) requireKey(metrics, key, Kind::kCount, where);
+  for (const char* key : {"terminated_by", "planner", "git_revision"})
+    requireKey(metrics, key, Kind::kString, where);
+
+  const json& histogram = metrics.value("confidence_histogram", json());
+  if (!histogram.is_array() || histogram.empty() ||
+      !std::all_of(histogram.begin(), histogram.end(),
+                   [](const json& v) { return v.is_number() && v.get<double>() >= 0; })) {
+    throw InputError(where + ": key 'confidence_histogram' = " + histogram.dump() +
+                     ": must be a non-empty list of non-negative counts");
+  }
+  const json& curve = metrics.value("coverage_curve", json());
+  if (!curve.is_array()) throw InputError(where + ": key 'coverage_curve' must be a list");
+  double previous_s = 0;
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    const std::string at = where + ": coverage_curve[" + std::to_string(i) + "]";
+    if (!curve[i].is_object()) throw InputError(at + " must be an object");
+    requireKey(curve[i], "t_s", Kind::kNumber, at);
+    for (const auto& item : curve[i].items()) {
+      requireKey(curve[i], item.key(), Kind::kNumberOrNull, at);
+    }
+    const double t_s = curve[i].at("t_s").get<double>();
+    if (t_s < previous_s) {
+      throw InputError(at + ": t_s = " + formatNumber(t_s) + " must not precede the previous " +
+                       formatNumber(previous_s));
+    }
+    previous_s = t_s;
+  }
+  const json& cpu = metrics.value("cpu_time_s", json());
+  if (!cpu.is_object()) throw InputError(where + ": key 'cpu_time_s' must be an object");
+  for (const auto& item : cpu.items())
+    requireKey(cpu, item.key(), Kind::kNumber, where + ": cpu_time_s");
+  if (!metrics.contains("scene") || !metrics.at("scene").is_object()) {
+    throw InputError(where + ": key 'scene' must be an object");
+  }
+  const json& scene = metrics.at("scene");
+  requireKey(scene, "name", Kind::kString, where + ": scene");
+  const Aabb box{point3(scene, "box_min_m", where + ": scene"),
+                 point3(scene, "box_max_m", where + ": scene")};
+  if (!box.min.allFinite() || !box.max.allFinite() || !(box.min.array() < box.max.array()).all()) {
+    throw InputError(where + ": scene: box_min_m must be below box_max_m on every axis");
+  }
+  return box;
+}
+
+void validateTrajectory(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot be read");
+  std::string line;
+  if (!std::getline(in, line) || line != kTrajectoryHeader) {
+    throw InputError(file.string() + ":1: header must be '" + kTrajectoryHeader + "'");
+  }
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    std::istringstream fields(line);
+    std::string field;
+    int count = 0;
+    bool numeric = true;
+    while (std::getline(fields, field, ',')) {
+      char* end = nullptr;
+      const double value = std::strtod(field.c_str(), &end);
+      numeric = numeric && !field.empty() && *end == '\0' && std::isfinite(value);
+      ++count;
+    }
+    if (count != 5 || !numeric) {
+      throw InputError(file.string() + ":" + std::to_string(number) +
+                       ": must hold 5 comma-separated finite numbers (" + kTrajectoryHeader + ")");
+    }
+  }
+}
+
+/// planner.sector_size_m of the resolved config: one edge for a cube or three
+/// (x y z), metres; nullopt when the planner has no sectors.
+std::optional<Vec3> sectorSize(const fs::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string() + ": not valid YAML: " + e.what());
+  }
+  const YAML::Node planner = root.IsMap() ? root["planner"] : YAML::Node();
+  const YAML::Node size = planner.IsMap() ? planner["sector_size_m"] : YAML::Node();
+  if (!size) return std::nullopt;
+  const std::string rule = file.string() +
+                           ": planner.sector_size_m must be a positive number or 3 positive "
+                           "numbers (metres)";
+  std::vector<double> edges;
+  try {
+    if (size.IsScalar()) edges.assign(3, size.as<double>());
+    if (size.IsSequence()) edges = size.as<std::vector<double>>();
+  } catch (const YAML::Exception&) {
+    throw InputError(rule);
+  }
+  if (edges.size() != 3 || !std::all_of(edges.begin(), edges.end(),
+                                        [](double e) { return e > 0 && std::isfinite(e); })) {
+    throw InputError(rule);
+  }
+  return Vec3(edges[0], edges[1], edges[2]);
+}
+
+void validatePly(const fs::path& file) {
+  try {
+    readSurfacePly(file);
+  } catch (const PlyError& e) {
+    throw InputError(e.what());
+  }
+}
+
+/// Where a run belongs in the report; empty names come from its metrics.json
+/// (scene.name, planner).
+struct RunPlace {
+  std::string scene;
+  std::string group;
+};
+
+/// Validates one run folder and describes it for the script.
+json describeRun(const fs::path& root, const fs::path& dir, const RunPlace& place) {
+  for (const char* name :
+       {"metrics.json", "trajectory.csv", "config.resolved.yaml", "surface.ply"}) {
+    if (!fs::is_regular_file(dir / name)) {
+      throw InputError(dir.string() + ": missing " + name + " (a run folder holds the outputs of " +
+                       "`surfscout run`)");
+    }
+  }
+  const json metrics = readJson(dir / "metrics.json");
+  const Aabb box = validateMetrics(metrics, dir / "metrics.json");
+  validateTrajectory(dir / "trajectory.csv");
+  json sectors = json::array();
+  if (const auto size_m = sectorSize(dir / "config.resolved.yaml")) {
+    for (const Sector& sector : makeSectors(box, *size_m)) {
+      const Aabb& s = sector.box_W;
+      sectors.push_back({s.min.x(), s.min.y(), s.min.z(), s.max.x(), s.max.y(), s.max.z()});
+    }
+  }
+  validatePly(dir / "surface.ply");
+  const bool has_low_confidence = fs::is_regular_file(dir / "low_confidence.ply");
+  if (has_low_confidence) validatePly(dir / "low_confidence.ply");
+  const bool has_scene_mesh = fs::is_regular_file(dir / "scene_mesh.ply");
+  if (has_scene_mesh) validatePly(dir / "scene_mesh.ply");
+  return json{
+      {"dir", fs::relative(dir, root).generic_string()},
+      {"scene",
+       place.scene.empty() ? metrics.at("scene").at("name").get<std::string>() : place.scene},
+      {"group", place.group.empty() ? metrics.at("planner").get<std::string>() : place.group},
+      {"seed", metrics.at("seed")},
+      {"sectors", sectors},
+      {"has_low_confidence", has_low_confidence},
+      {"has_scene_mesh", has_scene_mesh}};
+}
+
+/// Run folders of a sweep: runs/<scene>/<planner>[/<variant>]/seed_<n>/ (the
+/// sweep's names, core/src/sweep.cpp). The folders between the scene and the
+/// seed name the group; a run placed otherwise is placed by its metrics.
+json describeSweep(const fs::path& root) {
+  std::vector<fs::path> dirs;
+  for (const auto& entry : fs::recursive_directory_iterator(root / "runs")) {
+    if (entry.is_directory() && fs::is_regular_file(entry.path() / "metrics.json"))
+      dirs.push_back(entry.path());
+  }
+  if (dirs.empty()) {
+    throw InputError((root / "runs").string() + ": holds no run folder (one with metrics.json)");
+  }
+  std::sort(dirs.begin(), dirs.end());
+  json runs = json::array();
+  for (const fs::path& dir : dirs) {
+    std::vector<std::string> parts;
+    for (const auto& part : fs::relative(dir, root / "runs")) parts.push_back(part.string());
+    RunPlace place;
+    if (parts.size() >= 3) {
+      place.scene = parts.front();
+      for (std::size_t i = 1; i + 1 < parts.size(); ++i)
+        place.group += (place.group.empty() ? "" : "/") + parts[i];
+    }
+    runs.push_back(describeRun(root, dir, place));
+  }
+  return runs;
+}
+
+json manifest(const ReportOptions& options) {
+  const fs::path& dir = options.dir;
+  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a folder");
+  fs::path root = fs::absolute(dir).lexically_normal();
+  if (root.filename().empty()) root = root.parent_path();  // "DIR/" names DIR too
+  json out{{"root", root.string()},
+           {"title", root.filename().string()},
+           {"max_viewer_points", options.max_viewer_points},
+           {"sweep_files", json::array()}};
+  if (fs::is_regular_file(dir / "metrics.json")) {
+    out["kind"] = "run";
+    out["runs"] = json::array({describeRun(dir, dir, RunPlace{})});
+  } else if (fs::is_directory(dir / "runs")) {
+    out["kind"] = "sweep";
+    out["runs"] = describeSweep(dir);
+    for (const char* name : {"summary.md", "summary.csv", "results.csv"}) {
+      if (fs::is_regular_file(dir / name)) out["sweep_files"].push_back(name);
+    }
+  } else {
+    throw InputError(dir.string() +
+                     ": neither a run folder (metrics.json, from `surfscout run`) nor a sweep "
+                     "folder (runs/, from `surfscout sweep`)");
+  }
+  return out;
+}
+
+/// Runs argv[0] with the given arguments, without a shell; returns its exit
+/// code (-1 when it could not start or died of a signal).
+int runProgram(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+}  // namespace
+
+CLI::App* addReportSubcommand(CLI::App& app, ReportOptions& options) {
+  auto* report = app.add_subcommand(
+      "report", "Write DIR/report.html: metrics tables, plots and a 3D viewer of a run or sweep");
+  report->add_option("dir", options.dir, "A run folder (surfscout run) or a sweep folder")
+      ->required();
+  report
+      ->add_option("--max-points", options.max_viewer_points,
+                   "Surface points per run in the 3D viewer (a random subset beyond this)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  return report;
+}
+
+int runReportCommand(const ReportOptions& options, std::ostream& out, std::ostream& err) {
+  json description;
+  try {
+    description = manifest(options);
+  } catch (const InputError& e) {
+    err << "report: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const fs::path tools = PluginHost::dataDir() / "report";
+  const fs::path script = tools / "surfscout_report.py";
+  const fs::path bundle = tools / "surfscout_viewer.js";
+  for (const fs::path& file : {script, bundle, tools / "report_template.html"}) {
+    if (!fs::is_regular_file(file)) {
+      err << "report: " << file.string() << " is missing: build the surfscout_report target\n";
+      return kExitToolFailure;
+    }
+  }
+  // Everything new goes into hidden siblings first and replaces the old
+  // report only once the script has finished.
+  const fs::path& dir = options.dir;
+  const fs::path staging = dir / (std::string(".") + kAssetsName + ".tmp");
+  const fs::path html_tmp = dir / ".report.html.tmp";
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  fs::copy_file(bundle, staging / bundle.filename());
+  const fs::path manifest_file = staging / "manifest.json";
+  writeFileAtomically(manifest_file, description.dump(2) + "\n");
+  const int code = runProgram({SURFSCOUT_REPORT_PYTHON, script.string(), manifest_file.string(),
+                               staging.string(), html_tmp.string()});
+  if (code != 0) {
+    fs::remove_all(staging);
+    fs::remove(html_tmp);
+    if (code == kExitBadInput) return kExitBadInput;
+    err << "report: " << SURFSCOUT_REPORT_PYTHON << " " << script.string() << " failed"
+        << (code < 0 ? "" : " with exit code " + std::to_string(code)) << "\n";
+    return kExitToolFailure;
+  }
+  fs::remove(manifest_file);
+  fs::remove_all(dir / kAssetsName);
+  fs::rename(staging, dir / kAssetsName);
+  fs::rename(html_tmp, dir / "report.html");
+  out << "report: " << fs::absolute(dir / "report.html").lexically_normal().string() << "\n";
+  return 0;
+}
+
+}  // namespace surfscout
