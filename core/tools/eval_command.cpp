@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli_support.hpp"
 #include "surfscout/evaluation.hpp"
 #include "surfscout/ground_truth.hpp"
 #include "surfscout/ply.hpp"
@@ -16,7 +17,7 @@
 namespace surfscout {
 namespace {
 
-constexpr int kExitBadInput = 2;
+using surfscout::cli::kExitBadInput;
 // Free space is voxelised at the volumetric map's resolution (SPEC §1), as the
 // run loop's referee does; visibility needs one clear voxel around the sensor.
 constexpr double kFreeSpaceResolution_m = 0.3;
@@ -35,16 +36,8 @@ constexpr double kMaxGroundTruthPoints = 2.5e8;
 constexpr double kPlaceholderHalfSize_m = 1e7;
 constexpr double kPlaceholderStartZ_m = 9e6;
 
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-std::string formatNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+using surfscout::cli::formatNumber;
+using surfscout::cli::InputError;
 
 std::string formatPoint(const Vec3& p) {
   return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "surfscout/experiment.hpp"
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/ply.hpp"
@@ -27,21 +28,13 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr int kExitBadInput = 2;
+using surfscout::cli::kExitBadInput;
 constexpr int kExitToolFailure = 1;
 constexpr const char* kAssetsName = "report_files";
 constexpr const char* kTrajectoryHeader = "t_s,x_m,y_m,z_m,yaw_rad";
 
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-std::string formatNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+using surfscout::cli::formatNumber;
+using surfscout::cli::InputError;
 
 // A metrics value is a number, or null where the metric is undefined (NaN in
 // the run, e.g. observable coverage when nothing is observable).

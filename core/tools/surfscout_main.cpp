@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "eval_command.hpp"
 #include "report_command.hpp"
 #include "surfscout/config.hpp"
@@ -21,7 +22,7 @@
 
 namespace {
 
-constexpr int kExitBadInput = 2;
+using surfscout::cli::kExitBadInput;
 
 using nlohmann::json;
 using surfscout::ParamSpec;

@@ -20,6 +20,7 @@
 #include <system_error>
 #include <thread>
 
+#include "cli_support.hpp"
 #include "surfscout/experiment.hpp"
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/sweep.hpp"
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kExitRunsFailed = 1;
-constexpr int kExitBadInput = 2;
+using surfscout::cli::kExitBadInput;
 constexpr auto kPollInterval = std::chrono::milliseconds(200);
 constexpr const char* kConsoleFileName = "console.txt";  // the child's stdout and stderr
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "cli_support.hpp"
 #include "surfscout/config.hpp"
 #include "surfscout/interfaces/tour_solver.hpp"
 #include "surfscout/plugin_host.hpp"
@@ -14,7 +15,7 @@ namespace surfscout {
 
 int runTourCommand(const std::string& solver, const std::string& file, std::uint64_t seed,
                    double budget_s) {
-  constexpr int kExitBadInput = 2;
+  using surfscout::cli::kExitBadInput;
   try {
     PluginHost host;
     host.loadDefaultPaths();

@@ -371,11 +371,19 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
         continue;
       }
       const Aabb region = boundingBox(sectors_[current].box_W, sectors_[next].box_W);
-      if (auto goal = goalInRegion(q_curr, region, sectors_[next].vertex_W)) {
-        goal->r_search_W = region;
-        goal->next_sector = next;
-        goal->reason = "sector " + std::to_string(next) + " via " + std::to_string(current);
-        goal_ = std::move(goal);
+      GoalSearch search = goalInRegion(q_curr, region, sectors_[next].vertex_W);
+      if (search.stuck) {
+        // The tree cannot leave q_curr at all: that says nothing about the
+        // sectors, so none is given up; the run loop looks around first.
+        goal_latency_.addSince(start);
+        message = "goal search: " + search.message;
+        return GoalOutcome::kRetry;
+      }
+      if (search.goal) {
+        search.goal->r_search_W = region;
+        search.goal->next_sector = next;
+        search.goal->reason = "sector " + std::to_string(next) + " via " + std::to_string(current);
+        goal_ = std::move(search.goal);
         break;
       }
       visited_[next] = true;  // nothing left to see there from here
@@ -383,10 +391,11 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
     }
   }
   if (!goal_) {
-    if (auto goal = goalInRegion(q_curr, context_.box_W, std::nullopt)) {
-      goal->r_search_W = inspectionRegion(q_curr, goal->q);
-      goal->reason = "global goal";
-      goal_ = std::move(goal);
+    GoalSearch search = goalInRegion(q_curr, context_.box_W, std::nullopt);
+    if (search.goal) {
+      search.goal->r_search_W = inspectionRegion(q_curr, search.goal->q);
+      search.goal->reason = "global goal";
+      goal_ = std::move(search.goal);
     } else if (auto relocation = relocationGoal(q_curr)) {
       goal_ = std::move(relocation);
       ++counts_["relocations"];
@@ -412,7 +421,7 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
   return GoalOutcome::kRetry;
 }
 
-std::optional<InspectionExplorer::Goal> InspectionExplorer::goalInRegion(
+InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
     const Pose4& q_curr, const Aabb& gain_region_W, const std::optional<Vec3>& toward_W) {
   ScopedCpuTimer timer(cpu_s_, "goal");
   std::vector<std::size_t> targets;  // goal_clusters_ inside the region
@@ -472,7 +481,14 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::goalInRegion(
   while (true) {
     const SampleTree tree = sampler_->grow(SampleRequest{
         q_curr, gain_region_W, nodes, options_.sampler_budget_s, UnknownPolicy::kBlocked});
-    if (tree.status == SampleStatus::kNoSample) return std::nullopt;
+    if (tree.status == SampleStatus::kNoSample || tree.nodes.size() < 2) {
+      GoalSearch stuck;
+      stuck.stuck = true;
+      stuck.message = tree.status == SampleStatus::kNoSample
+                          ? "sampler: " + tree.message
+                          : "the tree did not grow beyond q_curr";
+      return stuck;
+    }
     std::vector<Candidate> all = candidates;
     for (std::size_t i = 1; i < tree.nodes.size(); ++i)
       score(tree.nodes[i].q, tree.nodes[i].path_length_m, true, all);
@@ -484,13 +500,15 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::goalInRegion(
         const int from = cost->addNode(q_curr);
         if (!std::isfinite(cost->cost(from, cost->addNode(c.q)))) continue;
       }
-      Goal goal;
-      goal.q = c.q;
-      for (const std::size_t t : c.seen) goal.surface_targets_W.push_back(goal_clusters_[t].p_W);
+      GoalSearch found;
+      found.goal = Goal{};
+      found.goal->q = c.q;
+      for (const std::size_t t : c.seen)
+        found.goal->surface_targets_W.push_back(goal_clusters_[t].p_W);
       if (!c.in_tree) ++counts_["surface_goals"];
-      return goal;
+      return found;
     }
-    if (nodes >= options_.max_goal_tree_nodes) return std::nullopt;
+    if (nodes >= options_.max_goal_tree_nodes) return {};
     nodes = std::min(options_.max_goal_tree_nodes, 2 * nodes);
     candidates.clear();  // already found unreachable or below the threshold
   }

@@ -98,8 +98,13 @@ class InspectionExplorer final : public Planner {
   };
 
   GoalOutcome chooseGoal(const Pose4& q_curr, std::string& message);
-  std::optional<Goal> goalInRegion(const Pose4& q_curr, const Aabb& gain_region_W,
-                                   const std::optional<Vec3>& toward_W);
+  struct GoalSearch {
+    std::optional<Goal> goal;  // none: nothing in the region is worth flying to
+    bool stuck = false;        // the tree could not grow from q_curr at all
+    std::string message;
+  };
+  GoalSearch goalInRegion(const Pose4& q_curr, const Aabb& gain_region_W,
+                          const std::optional<Vec3>& toward_W);
   std::optional<Goal> relocationGoal(const Pose4& q_curr);
   Aabb inspectionRegion(const Pose4& q_curr, const Pose4& q_goal) const;
   bool replan(const Pose4& q_curr);
