@@ -3,10 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "grid_map_double.hpp"
 #include "surfscout/config.hpp"
+#include "surfscout/conformance/checker_double.hpp"
+#include "surfscout/conformance/sensor_model_double.hpp"
 #include "surfscout/experiment.hpp"
 #include "surfscout/interfaces/planner.hpp"
 #include "surfscout/plugin_host.hpp"
+#include "surfscout/random.hpp"
 #include "surfscout/timing.hpp"
 
 namespace surfscout {
@@ -81,6 +85,99 @@ TEST_F(ExplorerConfig, OutOfRangeAndCrossParameterErrorsNameTheKey) {
     EXPECT_THAT(e.what(), HasSubstr("max_goal_tree_nodes = 20"));
     EXPECT_THAT(e.what(), HasSubstr("goal_tree_nodes (50)"));
   }
+}
+
+/// Two sectors side by side (x 0-10 and 10-20 m) on a GridMap; the robot is a
+/// 0.35 m sphere that must lie in known-free cells.
+class ExplorerBehaviour : public testing::Test {
+ protected:
+  const Aabb kBox{Vec3(0, 0, 0), Vec3(20, 10, 5)};
+
+  void SetUp() override {
+    host_.loadDefaultPaths();
+    map_.setup(kBox);
+    checker_ = std::make_unique<conformance::PredicateChecker>(kBox, [this](const Vec3& p) {
+      for (const Vec3& d : {Vec3(0, 0, 0), Vec3(0.35, 0, 0), Vec3(-0.35, 0, 0), Vec3(0, 0.35, 0),
+                            Vec3(0, -0.35, 0), Vec3(0, 0, 0.35), Vec3(0, 0, -0.35)}) {
+        if (map_.state(p + d) != CellState::kFree) return false;
+      }
+      return true;
+    });
+  }
+
+  /// The planner with its defaults; tree_nodes > 0 caps its goal tree.
+  std::unique_ptr<Planner> make(const std::string& name, long long tree_nodes = 0) {
+    PluginChoice choice = defaultChoice(host_.registry(), "planner", name);
+    if (tree_nodes > 0) {
+      auto params = std::make_shared<ParamSet>(*choice.params);
+      params->values["goal_tree_nodes"] = tree_nodes;
+      params->values["max_goal_tree_nodes"] = tree_nodes;
+      choice.params = params;
+    }
+    auto planner = host_.registry().create<Planner>(choice);
+    PlannerContext context;
+    context.registry = &host_.registry();
+    context.map = &map_;
+    context.checker = checker_.get();
+    context.sensor = conformance::forwardDepthCamera();
+    context.box_W = kBox;
+    context.rng = Rng(3);
+    planner->setup(context);
+    return planner;
+  }
+
+  PluginHost host_;
+  conformance::GridMap map_{0.3};
+  std::unique_ptr<conformance::PredicateChecker> checker_;
+  const Pose4 start_{Vec3(2.25, 5.25, 2.25), 0.0};
+};
+
+TEST_F(ExplorerBehaviour, GoalLeadsTowardsTheNextSector) {
+  map_.fill(Aabb{Vec3(0, 0, 0), Vec3(10, 10, 5)}, CellState::kFree);  // east sector unknown
+  auto planner = make("sbe");
+  const PlanResult plan = planner->plan(start_);
+  ASSERT_EQ(plan.status, PlanStatus::kPath) << plan.message;
+  EXPECT_THAT(plan.message, HasSubstr("sector 1 via 0"));
+  ASSERT_EQ(plan.waypoints.size(), 1u);
+  EXPECT_TRUE(checker_->isSegmentFree(start_, plan.waypoints[0], UnknownPolicy::kBlocked));
+  const auto stats = planner->statistics();
+  EXPECT_EQ(stats.at("goals"), 1);
+  EXPECT_EQ(stats.at("sectors_visited"), 1);
+  EXPECT_EQ(stats.at("replan_latency_count"), 1);
+  EXPECT_EQ(stats.at("surface_part_active"), 0);  // no surface model in the context
+}
+
+TEST_F(ExplorerBehaviour, ATrappedRobotRetriesWithoutGivingUpSectors) {
+  // Only a pocket around the start is known free: no tree edge can leave it.
+  map_.fill(Aabb{start_.p_W - Vec3::Constant(0.5), start_.p_W + Vec3::Constant(0.5)},
+            CellState::kFree);
+  auto planner = make("sbe");
+  for (int i = 0; i < 2; ++i) {
+    const PlanResult plan = planner->plan(start_);
+    EXPECT_EQ(plan.status, PlanStatus::kFailed);
+    EXPECT_THAT(plan.message, HasSubstr("goal search"));
+  }
+  const auto stats = planner->statistics();
+  EXPECT_EQ(stats.at("sectors_visited"), 1);  // only the one it is in
+  EXPECT_EQ(stats.count("sectors_skipped"), 0u);
+}
+
+TEST_F(ExplorerBehaviour, RelocatesToAFrontierOutOfTheTreesReach) {
+  // All known free but a far pocket of unknown behind a wall that hides it
+  // from every pose near the start: a small tree sees nothing, the frontier
+  // is reachable round the wall's end.
+  map_.fill(kBox, CellState::kFree);
+  map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
+  map_.fill(Aabb{Vec3(15.5, 0, 0), Vec3(16.1, 8.5, 5)}, CellState::kOccupied);
+  auto planner = make("online_insp", 4);
+  Pose4 q = start_;
+  PlanResult plan;
+  for (int i = 0; i < 3 && plan.status != PlanStatus::kPath; ++i) plan = planner->plan(q);
+  ASSERT_EQ(plan.status, PlanStatus::kPath) << plan.message;
+  const auto stats = planner->statistics();
+  ASSERT_EQ(stats.count("relocations"), 1u) << plan.message;
+  EXPECT_EQ(stats.at("relocations"), 1);
+  EXPECT_THAT(plan.message, HasSubstr("relocation to a frontier"));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "grid_map_double.hpp"
 #include "surfscout/config.hpp"
 #include "surfscout/conformance/checker_double.hpp"
+#include "surfscout/conformance/sensor_model_double.hpp"
 #include "surfscout/conformance/suites.hpp"
 #include "surfscout/interfaces/planner.hpp"
 #include "surfscout/lifecycle.hpp"
@@ -13,19 +14,6 @@ namespace surfscout::conformance {
 namespace {
 
 const Aabb kBox{Vec3(-6, -6, 0), Vec3(6, 6, 3.6)};
-
-SensorModel sensorModel() {
-  SensorModel sensor;
-  sensor.fov_horizontal_rad = 90.0 * M_PI / 180.0;
-  sensor.fov_vertical_rad = 60.0 * M_PI / 180.0;
-  sensor.min_range_m = 0.3;
-  sensor.max_range_m = 8.0;
-  // Optical frame (z forward, x right, y down) looking along body x.
-  Eigen::Matrix3d R_B_C;
-  R_B_C << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  sensor.T_B_C.linear() = R_B_C;
-  return sensor;
-}
 
 class PlannerSuite : public testing::Test {
  public:
@@ -58,7 +46,7 @@ class PlannerSuite : public testing::Test {
     context.registry = &registry_;
     context.map = &map_;
     context.checker = checker_.get();
-    context.sensor = sensorModel();
+    context.sensor = forwardDepthCamera();
     context.box_W = kBox;
     context.rng = Rng(seed);
     planner->setup(context);
