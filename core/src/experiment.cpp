@@ -267,6 +267,7 @@ class Mission {
     row << std::fixed << std::setprecision(3) << time_s_ << "," << q_.p_W.x() << "," << q_.p_W.y()
         << "," << q_.p_W.z() << "," << std::setprecision(4) << q_.yaw_rad << "\n";
     trajectory_ += row.str();
+    recorded_.push_back(q_);
   }
 
   /// Flies the 4D straight segment q_ -> target at the velocity limits, sensing
@@ -329,6 +330,9 @@ class Mission {
     record();
   }
 
+  /// Recorded poses an escape may fly back through (one per camera frame).
+  static constexpr std::size_t kMaxRetraceSteps = 60;
+
   bool poseFree(const Pose4& q) {
     ScopedCpuTimer timer(cpu_s_, "collision_checks");
     return checker_->isFree(q, UnknownPolicy::kBlocked);
@@ -360,6 +364,20 @@ class Mission {
         }
       }
     }
+    // Boxed in (e.g. low under a pipe rack): fly back along the recorded
+    // trajectory, which the robot has flown without contact, until the map
+    // calls the pose free again.
+    const std::size_t newest = recorded_.size();
+    for (std::size_t k = newest; k-- > 0 && newest - k <= kMaxRetraceSteps;) {
+      forceMove(recorded_[k]);
+      if (poseFree(q_)) {
+        ++escapes_;
+        logger_->info("escape: pose blocked in the map, retraced {} recorded poses", newest - k);
+        return;
+      }
+    }
+    logger_->warn("escape failed: no free pose within 1.2 m or {} recorded poses back",
+                  kMaxRetraceSteps);
   }
 
   bool segmentFree(const Pose4& a, const Pose4& b) {
@@ -573,6 +591,7 @@ class Mission {
   std::size_t plan_calls_ = 0;
   std::map<std::string, double> cpu_s_;
   std::string trajectory_;
+  std::vector<Pose4> recorded_;  // the trajectory's poses, for escapes
   std::string terminated_by_;
   std::string termination_message_;
 };
