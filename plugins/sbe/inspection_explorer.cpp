@@ -324,10 +324,18 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
   if (path_.empty() || fresh > static_cast<std::size_t>(options_.front_threshold)) {
     if (!path_.empty()) ++counts_["replans_by_new_frontiers"];
     if (!replan(q_curr)) {
-      result.status = PlanStatus::kFailed;
-      result.message = "no path to the goal (" + goal_->reason + "); choosing another";
-      goal_.reset();
-      return result;
+      if (path_.empty() && goal_->branch.size() > 1 && reached(q_curr, goal_->branch.front())) {
+        // Fly the goal's own tree branch instead.
+        path_.assign(goal_->branch.begin() + 1, goal_->branch.end());
+        ++counts_["branch_fallbacks"];
+      } else if (path_.empty()) {
+        result.status = PlanStatus::kFailed;
+        result.message = "no path to the goal (" + goal_->reason + "); choosing another";
+        goal_.reset();
+        return result;
+      } else {
+        ++counts_["replans_kept_old_path"];  // the old path is still flyable
+      }
     }
   }
   result.status = PlanStatus::kPath;
@@ -434,6 +442,7 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
     double score = 0;
     bool in_tree = true;  // else a dual sample: reachability still unchecked
     std::vector<std::size_t> seen;
+    std::size_t node = 0;  // its tree node, when in_tree
   };
   // Gain (Eq. 1), with the visible low-confidence surface counted as volume
   // (surface_gain_m3_per_point); candidates that see less than min_gain_m3
@@ -490,8 +499,11 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
       return stuck;
     }
     std::vector<Candidate> all = candidates;
-    for (std::size_t i = 1; i < tree.nodes.size(); ++i)
+    for (std::size_t i = 1; i < tree.nodes.size(); ++i) {
+      const std::size_t before = all.size();
       score(tree.nodes[i].q, tree.nodes[i].path_length_m, true, all);
+      if (all.size() > before) all.back().node = i;
+    }
     std::stable_sort(all.begin(), all.end(),
                      [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
     for (const Candidate& c : all) {
@@ -505,7 +517,16 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
       found.goal->q = c.q;
       for (const std::size_t t : c.seen)
         found.goal->surface_targets_W.push_back(goal_clusters_[t].p_W);
-      if (!c.in_tree) ++counts_["surface_goals"];
+      if (c.in_tree) {
+        // The branch is a flyable path (free tree edges), kept for when the
+        // A* of the local planner finds none on the lattice it searches.
+        for (std::size_t k = c.node; k != 0; k = static_cast<std::size_t>(tree.nodes[k].parent))
+          found.goal->branch.push_back(tree.nodes[k].q);
+        found.goal->branch.push_back(q_curr);
+        std::reverse(found.goal->branch.begin(), found.goal->branch.end());
+      } else {
+        ++counts_["surface_goals"];
+      }
       return found;
     }
     if (nodes >= options_.max_goal_tree_nodes) return {};

@@ -81,6 +81,7 @@ class InspectionExplorer final : public Planner {
     int next_sector = -1;                 // s_next, -1 in global mode
     std::string reason;                   // how it was chosen, for the log and messages
     std::vector<Vec3> surface_targets_W;  // low-confidence clusters its gain counted
+    std::vector<Pose4> branch;            // tree path from where it was chosen; empty if none
   };
   /// The surface-containing region of IV (Algorithm 1, DivideParts): points
   /// within a distance of an occupied cell, answered from a hash grid of the
