@@ -371,6 +371,9 @@ int main() {
       cases.push_back(randomCase(rng, 100 + 50 * k, 0, k));
       cases.push_back(randomCase(rng, 100 + 50 * k, (100 + 50 * k) / 5, k));
     }
+    // The 200-cluster GTSP: 600 nodes, 3 per cluster on average.
+    const std::size_t large = cases.size();
+    cases.push_back(randomCase(rng, 600, 200, 3));
     auto reference = make(registry, "gtsp_two_opt", 10'000'000);
     std::vector<double> reference_cost;
     for (const Case& c : cases) {
@@ -380,10 +383,14 @@ int main() {
       auto solver = make(registry, name);
       Stats tsp_stats;
       Stats gtsp_stats;
+      Stats large_stats;
       for (std::size_t k = 0; k < cases.size(); ++k) {
         const Run r = run(*solver, cases[k].problem, kSolverBudgetS);
         if (r.result.status == TourStatus::kInvalid) continue;
-        (cases[k].problem.clusters.empty() ? tsp_stats : gtsp_stats).add(r, reference_cost[k]);
+        Stats& bucket = k == large                          ? large_stats
+                        : cases[k].problem.clusters.empty() ? tsp_stats
+                                                            : gtsp_stats;
+        bucket.add(r, reference_cost[k]);
       }
       std::ostringstream set;
       set << "TSP 100-200 nodes vs " << reference_s << " s ILS";
@@ -394,6 +401,11 @@ int main() {
         printRow(set.str(), name, gtsp_stats);
       } else {
         std::cout << "| " << set.str() << " | " << name << " | rejects this problem kind |||||\n";
+      }
+      if (large_stats.count > 0) {
+        set.str("");
+        set << "GTSP 600 nodes / 200 clusters vs " << reference_s << " s ILS";
+        printRow(set.str(), name, large_stats);
       }
     }
   }
