@@ -283,6 +283,17 @@ bool seesPoint(const Pose4& q, const Vec3& target_W, const SensorModel& sensor,
          lineOfSightFree(map, T_W_C.translation(), target_W);
 }
 
+bool seesSurfacePoint(const Pose4& q, const Vec3& p_W, const Vec3& normal_W,
+                      double min_incidence_deg, const SensorModel& sensor,
+                      const VolumetricMap& map) {
+  const Transform T_W_C = q.transform() * sensor.T_B_C;
+  const Vec3 camera_W = T_W_C.translation();
+  return sensor.inFrustum(T_W_C.inverse() * p_W) &&
+         (camera_W - p_W).normalized().dot(normal_W.normalized()) >
+             std::cos(degToRad(min_incidence_deg)) &&
+         lineOfSightFree(map, camera_W, p_W);
+}
+
 std::optional<double> yawCentering(const Vec3& p_W, const Vec3& target_W,
                                    const SensorModel& sensor) {
   // With d = target - p and R = Rz(yaw), the camera-frame x of the target is
@@ -389,22 +400,19 @@ std::optional<Pose4> coverView(const Vec3& p_W, const SurfaceCluster& cluster,
                                const CollisionChecker& checker, const SensorModel& sensor,
                                const Pose4& q_curr, const Pose4& q_goal, const Aabb& r_search_W) {
   if (!r_search_W.contains(p_W)) return std::nullopt;
-  const double detour_budget_m = options.max_detour_ratio * (q_goal.p_W - q_curr.p_W).norm();
+  const double direct_m = (q_goal.p_W - q_curr.p_W).norm();
+  const double detour_budget_m =
+      std::max(options.max_detour_ratio * direct_m, direct_m + options.min_detour_allowance_m);
   if ((p_W - q_curr.p_W).norm() + (q_goal.p_W - p_W).norm() > detour_budget_m) {
     return std::nullopt;
   }
   const std::optional<double> yaw = yawCentering(p_W, cluster.p_W, sensor);
   if (!yaw) return std::nullopt;
   const Pose4 q{p_W, *yaw};
-  const Transform T_W_C = q.transform() * sensor.T_B_C;
-  if (!sensor.inFrustum(T_W_C.inverse() * cluster.p_W)) return std::nullopt;
-  const Vec3 camera_W = T_W_C.translation();
-  const double cos_incidence = std::cos(degToRad(options.min_incidence_deg));
-  if ((camera_W - cluster.p_W).normalized().dot(cluster.normal_W.normalized()) <= cos_incidence) {
+  if (!checker.isFree(q, UnknownPolicy::kBlocked) ||
+      !seesSurfacePoint(q, cluster.p_W, cluster.normal_W, options.min_incidence_deg, sensor, map)) {
     return std::nullopt;
   }
-  if (!checker.isFree(q, UnknownPolicy::kBlocked)) return std::nullopt;
-  if (!lineOfSightFree(map, camera_W, cluster.p_W)) return std::nullopt;
   return q;
 }
 
@@ -422,6 +430,8 @@ std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
           "must be non-negative");
   require(options.max_detour_ratio >= 1, "DualSamplingOptions::max_detour_ratio",
           options.max_detour_ratio, "must be at least 1");
+  require(options.min_detour_allowance_m >= 0, "DualSamplingOptions::min_detour_allowance_m",
+          options.min_detour_allowance_m, "must not be negative");
   const double cos_incidence = std::cos(degToRad(options.min_incidence_deg));
   const Vec3 n = cluster.normal_W.normalized();
   const auto [e1, e2] = basisAround(n);

@@ -49,6 +49,7 @@
 #include "surfscout/interfaces/sampler.hpp"
 #include "surfscout/lifecycle.hpp"
 #include "surfscout/plugin_api.hpp"
+#include "surfscout/sample_request.hpp"
 
 namespace surfscout {
 namespace {
@@ -242,19 +243,11 @@ class OmplSampler final : public Sampler {
   SampleTree grow(const SampleRequest& request) override {
     lifecycle_.requireSetUp("grow");
     SampleTree tree;
+    if (auto rejection = sampleRequestRejection(request, *checker_)) {
+      tree.message = *rejection;
+      return tree;
+    }
     const Aabb& region = request.region_W;
-    if (region.empty() || region.volume() <= 0) {
-      tree.message = "empty region";
-      return tree;
-    }
-    if (!region.contains(request.root.p_W)) {
-      tree.message = "root outside the region";
-      return tree;
-    }
-    if (!checker_->isFree(request.root, request.unknown)) {
-      tree.message = "root configuration is not free";
-      return tree;
-    }
 
     auto space = std::make_shared<SteeredPoseSpace>(region);
     long long draws = 0;

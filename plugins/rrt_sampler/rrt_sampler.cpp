@@ -10,6 +10,7 @@
 #include "surfscout/interfaces/sampler.hpp"
 #include "surfscout/lifecycle.hpp"
 #include "surfscout/plugin_api.hpp"
+#include "surfscout/sample_request.hpp"
 
 namespace surfscout {
 namespace {
@@ -32,19 +33,11 @@ class RrtSampler final : public Sampler {
   SampleTree grow(const SampleRequest& request) override {
     lifecycle_.requireSetUp("grow");
     SampleTree tree;
+    if (auto rejection = sampleRequestRejection(request, *checker_)) {
+      tree.message = *rejection;
+      return tree;
+    }
     const Aabb& region = request.region_W;
-    if (region.empty() || region.volume() <= 0) {
-      tree.message = "empty region";
-      return tree;
-    }
-    if (!region.contains(request.root.p_W)) {
-      tree.message = "root outside the region";
-      return tree;
-    }
-    if (!checker_->isFree(request.root, request.unknown)) {
-      tree.message = "root configuration is not free";
-      return tree;
-    }
     tree.nodes.push_back(TreeNode{request.root, -1, 0.0});
     const auto deadline =
         std::chrono::steady_clock::now() + std::chrono::duration<double>(request.budget_s);

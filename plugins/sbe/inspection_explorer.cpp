@@ -37,16 +37,6 @@ Aabb grown(const Aabb& a, double margin_m) {
   return Aabb{a.min - Vec3::Constant(margin_m), a.max + Vec3::Constant(margin_m)};
 }
 
-/// A surface cluster counts as seen from q when its point is in the frustum,
-/// in line of sight, and viewed within the incidence limit (measured from the
-/// camera, as dual sampling does).
-bool seesSurface(const Pose4& q, const SurfaceCluster& cluster, double cos_incidence,
-                 const SensorModel& sensor, const VolumetricMap& map) {
-  const Vec3 camera_W = (q.transform() * sensor.T_B_C).translation();
-  return (camera_W - cluster.p_W).normalized().dot(cluster.normal_W) >= cos_incidence &&
-         seesPoint(q, cluster.p_W, sensor, map);
-}
-
 std::string fmt1(double v) {
   std::ostringstream out;
   out.setf(std::ios::fixed);
@@ -180,7 +170,7 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     o.dual.samples_per_cluster = static_cast<int>(p.getInt("samples_per_cluster"));
     o.dual.max_attempts = static_cast<int>(p.getInt("dual_max_attempts"));
     o.dual.max_detour_ratio = p.getDouble("max_detour_ratio");
-    o.min_detour_allowance_m = p.getDouble("min_detour_allowance_m");
+    o.dual.min_detour_allowance_m = p.getDouble("min_detour_allowance_m");
   }
   if (o.max_goal_tree_nodes < o.goal_tree_nodes) {
     throw ParamError(p.owner + ".max_goal_tree_nodes = " + std::to_string(o.max_goal_tree_nodes) +
@@ -286,6 +276,7 @@ bool InspectionExplorer::reached(const Pose4& a, const Pose4& b) const {
 
 PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
   lifecycle_.requireSetUp("plan");
+  analysis_cache_.reset();  // the model has integrated new frames since the last call
   PlanResult result;
   if (last_sent_ && !reached(q_curr, *last_sent_)) {
     // The run loop stopped short (a segment turned out blocked): the rest of
@@ -316,7 +307,7 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
   }
 
   std::size_t fresh = 0;
-  {
+  if (!path_.empty()) {  // an empty path is replanned anyway
     ScopedCpuTimer timer(cpu_s_, "frontier_check");
     for (const Vec3& cell : frontierCells(goal_->r_search_W, surface_region_))
       fresh += known_frontier_.count(keyOf(cell)) ? 0 : 1;
@@ -436,7 +427,6 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
   for (std::size_t c = 0; c < goal_clusters_.size(); ++c) {
     if (gain_region_W.contains(goal_clusters_[c].p_W)) targets.push_back(c);
   }
-  const double cos_incidence = cosIncidence();
   struct Candidate {
     Pose4 q;
     double score = 0;
@@ -452,8 +442,7 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
     Candidate c{q, 0, in_tree, {}};
     double gain = context_.map->visibleUnknownVolume(q, context_.sensor, gain_region_W);
     for (const std::size_t t : targets) {
-      if (!seesSurface(q, goal_clusters_[t], cos_incidence, context_.sensor, *context_.map))
-        continue;
+      if (!sees(q, goal_clusters_[t])) continue;
       c.seen.push_back(t);
       gain += options_.surface_gain_m3_per_point *
               static_cast<double>(goal_clusters_[t].members.size());
@@ -535,8 +524,9 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
   }
 }
 
-double InspectionExplorer::cosIncidence() const {
-  return std::cos(options_.dual.min_incidence_deg * std::numbers::pi / 180);
+bool InspectionExplorer::sees(const Pose4& q, const SurfaceCluster& cluster) const {
+  return seesSurfacePoint(q, cluster.p_W, cluster.normal_W, options_.dual.min_incidence_deg,
+                          context_.sensor, *context_.map);
 }
 
 void InspectionExplorer::updateGoalClusters(const Pose4& q_curr) {
@@ -662,6 +652,18 @@ Aabb InspectionExplorer::localRegion(const Pose4& q_curr) const {
 }
 
 std::vector<SurfacePoint> InspectionExplorer::lowConfidence(const Aabb& region_W) {
+  // A goal search and the replan after it, in the same plan() call, analyse
+  // the same cube of the same surface model: one analysis serves both.
+  if (analysis_cache_ && analysis_cache_->first.min == region_W.min &&
+      analysis_cache_->first.max == region_W.max) {
+    return analysis_cache_->second;
+  }
+  std::vector<SurfacePoint> points = analyzeLowConfidence(region_W);
+  analysis_cache_.emplace(region_W, points);
+  return points;
+}
+
+std::vector<SurfacePoint> InspectionExplorer::analyzeLowConfidence(const Aabb& region_W) {
   ScopedCpuTimer timer(cpu_s_, "surface_analysis");
   const SurfaceAnalysis analysis = analyzer_->analyze(context_.surface->extract(region_W), region_W,
                                                       context_.surface->resolution());
@@ -708,18 +710,11 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
   if (analyzer_) {
     std::vector<SurfaceCluster> candidates = surfaceClusters(q_curr, goal.r_search_W);
     std::vector<std::vector<Pose4>> samples;
-    // The detour bound with its floor: max(ratio d_dir, d_dir + allowance).
-    DualSamplingOptions dual = options_.dual;
-    const double d_dir = (goal.q.p_W - q_curr.p_W).norm();
-    if (d_dir > 0) {
-      dual.max_detour_ratio =
-          std::max(dual.max_detour_ratio, (d_dir + options_.min_detour_allowance_m) / d_dir);
-    }
     {
       ScopedCpuTimer timer(cpu_s_, "clustering_sampling");
       for (SurfaceCluster& cluster : candidates) {
-        std::vector<Pose4> s = sampleCoverRegion(cluster, dual, map, checker, sensor, q_curr,
-                                                 goal.q, goal.r_search_W, rng_);
+        std::vector<Pose4> s = sampleCoverRegion(cluster, options_.dual, map, checker, sensor,
+                                                 q_curr, goal.q, goal.r_search_W, rng_);
         if (s.empty()) continue;
         samples.push_back(std::move(s));
         clusters.push_back(std::move(cluster));
@@ -728,9 +723,10 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
     counts_["surface_clusters"] += static_cast<double>(clusters.size());
     if (!clusters.empty()) {
       ScopedCpuTimer timer(cpu_s_, "gtsp");
-      const InspectionTour tour = planSurfaceTour(
-          q_curr, goal.q, samples, CoverConstraints{clusters, dual, sensor, goal.r_search_W},
-          *gtsp_, cost, options_.tour_budget_s);
+      const InspectionTour tour =
+          planSurfaceTour(q_curr, goal.q, samples,
+                          CoverConstraints{clusters, options_.dual, sensor, goal.r_search_W},
+                          *gtsp_, cost, options_.tour_budget_s);
       if (tour.status == TourStatus::kInvalid) return false;
       surface_views = tour.views;
       surface_path = tour.waypoints;
@@ -773,14 +769,12 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
     ScopedCpuTimer timer(cpu_s_, "shortening");
     // Which targets each waypoint of the ordered path covers; shortening only
     // drops waypoints, so a shorter path's coverage is the union of its rows.
-    const double cos_incidence = cosIncidence();
     const std::vector<Pose4>& wps = ordered.waypoints;
     const std::size_t targets = clusters.size() + frontiers.size();
     std::vector<std::vector<bool>> rows(wps.size(), std::vector<bool>(targets, false));
     std::vector<bool> required(targets, false);
     for (std::size_t w = 0; w < wps.size(); ++w) {
-      for (std::size_t c = 0; c < clusters.size(); ++c)
-        rows[w][c] = seesSurface(wps[w], clusters[c], cos_incidence, sensor, map);
+      for (std::size_t c = 0; c < clusters.size(); ++c) rows[w][c] = sees(wps[w], clusters[c]);
       for (std::size_t f = 0; f < frontiers.size(); ++f)
         rows[w][clusters.size() + f] = seesPoint(wps[w], frontiers[f], sensor, map);
       for (std::size_t t = 0; t < targets; ++t) required[t] = required[t] || rows[w][t];

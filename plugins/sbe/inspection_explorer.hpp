@@ -41,7 +41,6 @@ struct ExplorerOptions {
   double surface_gain_m3_per_point = 0.5;
   int surface_goal_clusters = 20;
   int surface_goal_samples = 3;
-  double min_detour_allowance_m = 8.0;
   int front_threshold = 100;  // θ_front
   double surface_region_distance_m = 1.0;
   double frontier_point_spacing_m = 1.5;
@@ -113,10 +112,12 @@ class InspectionExplorer final : public Planner {
   Aabb localRegion(const Pose4& q_curr) const;
   /// P_surf of region_W, restricted to the surface-containing region.
   std::vector<SurfacePoint> lowConfidence(const Aabb& region_W);
+  std::vector<SurfacePoint> analyzeLowConfidence(const Aabb& region_W);
   std::vector<SurfaceCluster> surfaceClusters(const Pose4& q_curr, const Aabb& r_search_W);
   /// Clusters of P_surf around q_curr not yet inspected, for the goal gain.
   void updateGoalClusters(const Pose4& q_curr);
-  double cosIncidence() const;
+  /// seesSurfacePoint for a cluster, at θ_min-inc.
+  bool sees(const Pose4& q, const SurfaceCluster& cluster) const;
   /// Frontier cells of the region outside the surface-containing part.
   std::vector<Vec3> frontierCells(const Aabb& region_W, const SurfaceRegion& surface_region) const;
   SurfaceRegion surfaceRegion(const Aabb& region_W) const;
@@ -149,6 +150,8 @@ class InspectionExplorer final : public Planner {
   SurfaceRegion surface_region_;                      // at the last replan
   int empty_goals_ = 0;
   std::vector<SurfaceCluster> goal_clusters_;
+  /// lowConfidence() of the current plan() call: the region and its points.
+  std::optional<std::pair<Aabb, std::vector<SurfacePoint>>> analysis_cache_;
   std::vector<Vec3> inspected_W_;  // surface targets of the goals reached
 
   std::map<std::string, double> cpu_s_;

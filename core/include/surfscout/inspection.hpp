@@ -48,6 +48,13 @@ bool lineOfSightFree(const VolumetricMap& map, const Vec3& from_W, const Vec3& t
 bool seesPoint(const Pose4& q, const Vec3& target_W, const SensorModel& sensor,
                const VolumetricMap& map);
 
+/// seesPoint for an oriented surface point: also the angle between normal_W
+/// (unit) and the direction from the point to the camera is below
+/// min_incidence_deg (θ_min-inc, measured from the camera, not the body).
+bool seesSurfacePoint(const Pose4& q, const Vec3& p_W, const Vec3& normal_W,
+                      double min_incidence_deg, const SensorModel& sensor,
+                      const VolumetricMap& map);
+
 /// The yaw at which a robot whose body sits at p_W sees target_W on the
 /// vertical centre line of the image (camera-frame x = 0) and in front of the
 /// camera (z > 0), with the camera mounted at sensor.T_B_C. nullopt when no
@@ -94,6 +101,9 @@ struct DualSamplingOptions {
   int samples_per_cluster = 10;   // accepted samples wanted per cluster
   int max_attempts = 300;         // draws per cluster, accepted or not
   double max_detour_ratio = 1.5;  // |q_curr q| + |q q_goal| <= ratio * |q_curr q_goal|
+  /// ... or <= |q_curr q_goal| + this, whichever is larger (0: the paper's
+  /// bound alone, which leaves nothing when q_goal is near q_curr).
+  double min_detour_allowance_m = 0.0;
 };
 
 /// The view of `cluster` with the body at p_W, when p_W is in its cover

@@ -8,6 +8,7 @@
 #include <surfscout/interfaces/sampler.hpp>
 #include <surfscout/lifecycle.hpp>
 #include <surfscout/plugin_api.hpp>
+#include <surfscout/sample_request.hpp>
 
 namespace {
 
@@ -27,12 +28,11 @@ class UniformSampler final : public Sampler {
   SampleTree grow(const SampleRequest& request) override {
     lifecycle_.requireSetUp("grow");
     SampleTree tree;
-    const Aabb& region = request.region_W;
-    if (region.empty() || !region.contains(request.root.p_W) ||
-        !checker_->isFree(request.root, request.unknown)) {
-      tree.message = "empty region, or root outside it or not free";
+    if (auto rejection = sampleRequestRejection(request, *checker_)) {
+      tree.message = *rejection;
       return tree;
     }
+    const Aabb& region = request.region_W;
     tree.nodes.push_back(TreeNode{request.root, -1, 0});
     for (long long i = 0; i < attempts_ * request.max_nodes &&
                           static_cast<int>(tree.nodes.size()) < request.max_nodes;
