@@ -187,7 +187,11 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
   truth.box_W = box_W;
   double voxel_total = 1.0;
   for (int axis = 0; axis < 3; ++axis) {
-    const double cells = std::ceil(box_W.size()[axis] / resolution_m - kCandidateSlack);
+    // Whole voxels only: the map keeps the cells whose centres lie in the box,
+    // and a voxel of a partial last layer has its centre in a cell just outside
+    // it whenever the map's grid is not aligned with the box, so no explorer
+    // could ever map it.
+    const double cells = std::floor(box_W.size()[axis] / resolution_m + kCandidateSlack);
     voxel_total *= std::max(cells, 1.0);
     if (voxel_total > kMaxVoxels) {
       throw SceneError("free-space ground truth: box " + formatBox(box_W) + " at " +

@@ -79,8 +79,14 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
       .real("facing_probability", 0.5, 0.0, 1.0, "",
             "Chance that a primal sample faces the nearest uncovered frontier point")
       .integer("relocation_candidates", 12, 0, 10000, "",
-               "When no goal sees unknown space: the nearest frontier clusters tried as a "
-               "reachable relocation goal (0 = never relocate)")
+               "When no goal is worth flying to: how many frontier clusters, best ranked "
+               "first, are tried as a reachable relocation goal (0 = never relocate)")
+      .real("relocation_lambda", 0.05, 0.0, 100.0, "1/m",
+            "Relocation ranks frontier clusters by their cell count times exp(-this * "
+            "straight distance): a large frontier is a large opening into unknown space")
+      .real("relocation_spacing_m", 2.0, 0.0, 100.0, "m",
+            "A frontier cluster within this distance of an earlier relocation goal is not "
+            "chosen again (it stayed a frontier: the robot cannot see past it)")
       .integer("done_after_empty_goals", 3, 1, 1000, "",
                "Report done after this many goal searches in a row found nothing")
       .real("tour_budget_s", 1.0, 0.001, 3600, "s", "Wall-clock budget of one tour solve")
@@ -94,7 +100,11 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
     specs.boolean("use_sectors", true, "Ablation switch: order sectors (IV.A); off = global goals")
         .list("sector_size_m", {10, 10, 5}, 3, 0.1, 1000, "m", "Sector size (Table I)")
         .real("adjacency_resolution_m", 2.4, 0.01, 100, "m",
-              "θ_adj-res: smallest cell of the sector adjacency graph (Table I)");
+              "θ_adj-res: smallest cell of the sector adjacency graph (Table I)")
+        .real("global_min_gain_m3", 5.0, 0.0, 1e6, "m^3",
+              "Once every sector is visited, a goal of the global phase must see this much; "
+              "otherwise the robot relocates to a frontier (equal to min_gain_m3: the paper's single "
+              "threshold)");
   }
   if (with_surface) {
     specs
@@ -145,6 +155,8 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
   o.primal.max_samples = static_cast<int>(p.getInt("primal_max_samples"));
   o.primal.facing_probability = p.getDouble("facing_probability");
   o.relocation_candidates = static_cast<int>(p.getInt("relocation_candidates"));
+  o.relocation_lambda = p.getDouble("relocation_lambda");
+  o.relocation_spacing_m = p.getDouble("relocation_spacing_m");
   o.done_after_empty_goals = static_cast<int>(p.getInt("done_after_empty_goals"));
   o.tour_budget_s = p.getDouble("tour_budget_s");
   o.goal_tolerance_m = p.getDouble("goal_tolerance_m");
@@ -156,6 +168,7 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     const auto& size = p.getList("sector_size_m");
     o.sector_size_m = Vec3(size[0], size[1], size[2]);
     o.sector_graph.adjacency_resolution_m = p.getDouble("adjacency_resolution_m");
+    o.global_min_gain_m3 = p.getDouble("global_min_gain_m3");
   }
   o.use_surface = with_surface && p.getBool("use_surface_part");
   if (with_surface) {
@@ -370,7 +383,8 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
         continue;
       }
       const Aabb region = boundingBox(sectors_[current].box_W, sectors_[next].box_W);
-      GoalSearch search = goalInRegion(q_curr, region, sectors_[next].vertex_W);
+      GoalSearch search =
+          goalInRegion(q_curr, region, sectors_[next].vertex_W, options_.min_gain_m3);
       if (search.stuck) {
         // The tree cannot leave q_curr at all: that says nothing about the
         // sectors, so none is given up; the run loop looks around first.
@@ -389,8 +403,14 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
       ++counts_["sectors_skipped"];
     }
   }
+  const double global_min_gain =
+      options_.use_sectors ? options_.global_min_gain_m3 : options_.min_gain_m3;
   if (!goal_) {
-    GoalSearch search = goalInRegion(q_curr, context_.box_W, std::nullopt);
+    // Small gains are worth a short hop inside a sector, but once the order is
+    // done they keep the robot hopping between leftovers near it while a
+    // large unknown region waits behind a frontier further away (on
+    // powerplant: two hours around the buildings, the hall never entered).
+    GoalSearch search = goalInRegion(q_curr, context_.box_W, std::nullopt, global_min_gain);
     if (search.goal) {
       search.goal->r_search_W = inspectionRegion(q_curr, search.goal->q);
       search.goal->reason = "global goal";
@@ -411,7 +431,7 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
   }
   ++empty_goals_;
   if (empty_goals_ >= options_.done_after_empty_goals) {
-    message = "no configuration sees " + fmt1(options_.min_gain_m3) +
+    message = "no configuration sees " + fmt1(global_min_gain) +
               " m^3 of unknown space and no frontier is reachable (" +
               std::to_string(empty_goals_) + " searches in a row)";
     return GoalOutcome::kDone;
@@ -420,8 +440,10 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
   return GoalOutcome::kRetry;
 }
 
-InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
-    const Pose4& q_curr, const Aabb& gain_region_W, const std::optional<Vec3>& toward_W) {
+InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(const Pose4& q_curr,
+                                                               const Aabb& gain_region_W,
+                                                               const std::optional<Vec3>& toward_W,
+                                                               double min_gain_m3) {
   ScopedCpuTimer timer(cpu_s_, "goal");
   std::vector<std::size_t> targets;  // goal_clusters_ inside the region
   for (std::size_t c = 0; c < goal_clusters_.size(); ++c) {
@@ -447,7 +469,7 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(
       gain += options_.surface_gain_m3_per_point *
               static_cast<double>(goal_clusters_[t].members.size());
     }
-    if (gain < options_.min_gain_m3) return;
+    if (gain < min_gain_m3) return;
     const double d_e = toward_W ? (q.p_W - *toward_W).norm() : 0.0;
     c.score = gain * std::exp(-options_.lambda * (distance_m + d_e));
     out.push_back(std::move(c));
@@ -550,26 +572,45 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::relocationGoal(const
   if (options_.relocation_candidates == 0) return std::nullopt;
   ScopedCpuTimer timer(cpu_s_, "relocation");
   const VolumetricMap& map = *context_.map;
-  std::vector<FrontierCluster> clusters = map.frontierClusters(context_.box_W);
-  std::sort(clusters.begin(), clusters.end(), [&](const auto& a, const auto& b) {
-    return (a.center_W - q_curr.p_W).squaredNorm() < (b.center_W - q_curr.p_W).squaredNorm();
-  });
+  struct Target {
+    Vec3 anchor_W;  // the cluster's cell nearest its centre: a curved
+                    // frontier's centre may lie in unknown space or a wall
+    double score;
+  };
+  std::vector<Target> targets;
+  for (const FrontierCluster& cluster : map.frontierClusters(context_.box_W)) {
+    if (cluster.cells_W.empty()) continue;
+    const Vec3 anchor = *std::min_element(
+        cluster.cells_W.begin(), cluster.cells_W.end(), [&](const Vec3& a, const Vec3& b) {
+          return (a - cluster.center_W).squaredNorm() < (b - cluster.center_W).squaredNorm();
+        });
+    const bool chosen_before =
+        std::any_of(relocated_W_.begin(), relocated_W_.end(), [&](const Vec3& p) {
+          return (p - anchor).norm() < options_.relocation_spacing_m;
+        });
+    if (chosen_before) continue;
+    targets.push_back({anchor, static_cast<double>(cluster.cells_W.size()) *
+                                   std::exp(-options_.relocation_lambda *
+                                            (anchor - q_curr.p_W).norm())});
+  }
+  std::stable_sort(targets.begin(), targets.end(),
+                   [](const Target& a, const Target& b) { return a.score > b.score; });
   PathCost cost(map, *context_.checker, options_.path_cost);
   const int from = cost.addNode(q_curr);
   const double step = map.resolution();
   int tried = 0;
-  for (const FrontierCluster& cluster : clusters) {
+  for (const Target& target : targets) {
     if (tried >= options_.relocation_candidates) break;
     // A frontier cell borders unknown space, so the robot's body rarely fits
     // there with unknown blocked: look for a free pose a few cells around it.
     std::optional<Pose4> pose;
-    const Vec3 heading = cluster.center_W - q_curr.p_W;
+    const Vec3 heading = target.anchor_W - q_curr.p_W;
     const double yaw = std::atan2(heading.y(), heading.x());
     for (int k = 0; k <= 4 && !pose; ++k) {
       for (int dx = -1; dx <= 1 && !pose; ++dx) {
         for (int dy = -1; dy <= 1 && !pose; ++dy) {
           for (int dz = -1; dz <= 1 && !pose; ++dz) {
-            const Pose4 q{cluster.center_W + k * step * Vec3(dx, dy, dz), yaw};
+            const Pose4 q{target.anchor_W + k * step * Vec3(dx, dy, dz), yaw};
             if (context_.box_W.contains(q.p_W) &&
                 context_.checker->isFree(q, UnknownPolicy::kBlocked)) {
               pose = q;
@@ -582,6 +623,7 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::relocationGoal(const
     ++tried;
     const int to = cost.addNode(*pose);
     if (!std::isfinite(cost.cost(from, to))) continue;
+    relocated_W_.push_back(target.anchor_W);
     Goal goal;
     goal.q = *pose;
     goal.r_search_W = inspectionRegion(q_curr, goal.q);

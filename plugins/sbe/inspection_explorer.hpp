@@ -38,6 +38,7 @@ struct ExplorerOptions {
   int max_goal_tree_nodes = 160;
   double sampler_budget_s = 5.0;
   double min_gain_m3 = 0.5;
+  double global_min_gain_m3 = 5.0;  // goals after the sector order is exhausted
   double surface_gain_m3_per_point = 0.5;
   int surface_goal_clusters = 20;
   int surface_goal_samples = 3;
@@ -48,6 +49,8 @@ struct ExplorerOptions {
   double inspection_margin_m = 5.0;
   double goal_tolerance_m = 0.05;
   int relocation_candidates = 12;
+  double relocation_lambda = 0.05;  // 1/m
+  double relocation_spacing_m = 2.0;
   int done_after_empty_goals = 3;
   double tour_budget_s = 1.0;
   ClusteringOptions clustering;
@@ -104,7 +107,7 @@ class InspectionExplorer final : public Planner {
     std::string message;
   };
   GoalSearch goalInRegion(const Pose4& q_curr, const Aabb& gain_region_W,
-                          const std::optional<Vec3>& toward_W);
+                          const std::optional<Vec3>& toward_W, double min_gain_m3);
   std::optional<Goal> relocationGoal(const Pose4& q_curr);
   Aabb inspectionRegion(const Pose4& q_curr, const Pose4& q_goal) const;
   bool replan(const Pose4& q_curr);
@@ -153,6 +156,7 @@ class InspectionExplorer final : public Planner {
   /// lowConfidence() of the current plan() call: the region and its points.
   std::optional<std::pair<Aabb, std::vector<SurfacePoint>>> analysis_cache_;
   std::vector<Vec3> inspected_W_;  // surface targets of the goals reached
+  std::vector<Vec3> relocated_W_;  // frontier anchors already chosen as relocation goals
 
   std::map<std::string, double> cpu_s_;
   LatencyRecorder replan_latency_;

@@ -107,13 +107,20 @@ class ExplorerBehaviour : public testing::Test {
 
   /// The planner with its defaults; tree_nodes > 0 caps its goal tree.
   std::unique_ptr<Planner> make(const std::string& name, long long tree_nodes = 0) {
-    PluginChoice choice = defaultChoice(host_.registry(), "planner", name);
+    std::map<std::string, ParamValue> changes;
     if (tree_nodes > 0) {
-      auto params = std::make_shared<ParamSet>(*choice.params);
-      params->values["goal_tree_nodes"] = tree_nodes;
-      params->values["max_goal_tree_nodes"] = tree_nodes;
-      choice.params = params;
+      changes["goal_tree_nodes"] = tree_nodes;
+      changes["max_goal_tree_nodes"] = tree_nodes;
     }
+    return make(name, changes);
+  }
+
+  std::unique_ptr<Planner> make(const std::string& name,
+                                const std::map<std::string, ParamValue>& changes) {
+    PluginChoice choice = defaultChoice(host_.registry(), "planner", name);
+    auto params = std::make_shared<ParamSet>(*choice.params);
+    for (const auto& [key, value] : changes) params->values[key] = value;
+    choice.params = params;
     auto planner = host_.registry().create<Planner>(choice);
     PlannerContext context;
     context.registry = &host_.registry();
@@ -178,6 +185,48 @@ TEST_F(ExplorerBehaviour, RelocatesToAFrontierOutOfTheTreesReach) {
   ASSERT_EQ(stats.count("relocations"), 1u) << plan.message;
   EXPECT_EQ(stats.at("relocations"), 1);
   EXPECT_THAT(plan.message, HasSubstr("relocation to a frontier"));
+}
+
+TEST_F(ExplorerBehaviour, GlobalPhaseSkipsLeftoversForALargeFrontier) {
+  // One sector, the one the robot is in, so the goal search is global at
+  // once. Near the start a 3.4 m^3 leftover of unknown space is in plain view;
+  // behind a wall far away lies a large unknown region.
+  map_.fill(kBox, CellState::kFree);
+  map_.fill(Aabb{Vec3(3.5, 4.5, 1.5), Vec3(5, 6, 3)}, CellState::kUnknown);
+  map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
+  map_.fill(Aabb{Vec3(15.5, 0, 0), Vec3(16.1, 8.5, 5)}, CellState::kOccupied);
+  const std::map<std::string, ParamValue> one_sector{
+      {"sector_size_m", std::vector<double>{20, 10, 5}},
+      {"goal_tree_nodes", 4LL},
+      {"max_goal_tree_nodes", 4LL}};
+  std::map<std::string, ParamValue> paper = one_sector;
+  paper["global_min_gain_m3"] = 0.5;  // the paper's single threshold
+  const PlanResult hop = make("sbe", paper)->plan(start_);
+  ASSERT_EQ(hop.status, PlanStatus::kPath) << hop.message;
+  EXPECT_THAT(hop.message, HasSubstr("global goal"));
+
+  const PlanResult relocation = make("sbe", one_sector)->plan(start_);
+  ASSERT_EQ(relocation.status, PlanStatus::kPath) << relocation.message;
+  EXPECT_THAT(relocation.message, HasSubstr("relocation to a frontier"));
+}
+
+TEST_F(ExplorerBehaviour, RelocationPrefersTheLargerFrontier) {
+  // Two reachable unknown regions no small tree sees: a 0.36 m^3 corner
+  // pocket near the start and a large block behind a wall at the far end.
+  map_.fill(kBox, CellState::kFree);
+  map_.fill(Aabb{Vec3(0, 9.4, 0), Vec3(0.6, 10, 1)}, CellState::kUnknown);
+  map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
+  map_.fill(Aabb{Vec3(15.5, 0, 0), Vec3(16.1, 8.5, 5)}, CellState::kOccupied);
+  auto planner = make("online_insp", 4);
+  PlanResult plan;
+  for (int i = 0; i < 3 && plan.status != PlanStatus::kPath; ++i) plan = planner->plan(start_);
+  ASSERT_EQ(plan.status, PlanStatus::kPath) << plan.message;
+  // The message gives the goal's distance: the pocket is about 5 m away, the
+  // block's frontier more than 10 m.
+  const std::string prefix = "relocation to a frontier ";
+  const auto at = plan.message.find(prefix);
+  ASSERT_NE(at, std::string::npos) << plan.message;
+  EXPECT_GT(std::stod(plan.message.substr(at + prefix.size())), 10.0) << plan.message;
 }
 
 }  // namespace

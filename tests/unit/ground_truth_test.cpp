@@ -132,16 +132,22 @@ TEST(FreeSpace, ColumnSearchFindsExactlyTheVoxelsOfABruteForceSearch) {
   }
 }
 
-TEST(FreeSpace, GridCoversTheBoxWithPartialLastLayers) {
+TEST(FreeSpace, GridHoldsTheWholeVoxelsOfTheBox) {
   const FreeSpaceGroundTruth truth = computeFreeSpace(
       TriangleMesh{}, Aabb{Vec3(-1, -1, 0), Vec3(0.0, 0.2, 0.9)}, Vec3(-0.5, 0, 0.5), 0.3);
-  EXPECT_EQ(truth.dims, Eigen::Vector3i(4, 4, 3));
-  EXPECT_EQ(truth.free_count, 48u);
+  // x: 1.0 m is 3 whole voxels and a 0.1 m strip, which is left out.
+  EXPECT_EQ(truth.dims, Eigen::Vector3i(3, 4, 3));
+  EXPECT_EQ(truth.free_count, 36u);
   EXPECT_EQ(truth.voxelOf(Vec3(-0.99, 0.19, 0.89)), Eigen::Vector3i(0, 3, 2));
   EXPECT_EQ(truth.voxelOf(Vec3(-5, 1e9, std::nan(""))), Eigen::Vector3i(-1, 4, -1));
   EXPECT_TRUE(truth.centerOf({1, 2, 0}).isApprox(Vec3(-0.55, -0.25, 0.15)));
-  // The start on the box's max face belongs to the last layer.
+  // The start on the box's max face, or in the strip left out, belongs to the
+  // last layer.
   EXPECT_NO_THROW(computeFreeSpace(TriangleMesh{}, kBox, Vec3(3, 3, 3), kRes));
+  EXPECT_EQ(computeFreeSpace(TriangleMesh{}, Aabb{Vec3(-1, -1, 0), Vec3(0.0, 0.2, 0.9)},
+                             Vec3(-0.05, 0, 0.5), 0.3)
+                .free_count,
+            36u);
 }
 
 TEST(FreeSpace, CountMappedFreeAsksThePredicateAboutFreeVoxelCentres) {

@@ -14,9 +14,12 @@
 namespace surfscout {
 
 /// Voxel grid anchored at box_W.min; voxel (i, j, k) is the cube
-/// box_W.min + [i, i+1) x [j, j+1) x [k, k+1) times resolution_m. The last
-/// layer may stick out of box_W when its size is not a multiple of the
-/// resolution. Immutable once computed; safe to read from several threads.
+/// box_W.min + [i, i+1) x [j, j+1) x [k, k+1) times resolution_m. Only whole
+/// voxels inside box_W count: a partial last layer (thinner than one voxel,
+/// when the box's size is not a multiple of the resolution) is left out, so
+/// that every voxel centre lies in a map cell whose own centre is in the box.
+/// A box thinner than one voxel keeps one layer. Immutable once computed; safe
+/// to read from several threads.
 struct FreeSpaceGroundTruth {
   double resolution_m = 0;
   Aabb box_W;
