@@ -101,10 +101,11 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
         .list("sector_size_m", {10, 10, 5}, 3, 0.1, 1000, "m", "Sector size (Table I)")
         .real("adjacency_resolution_m", 2.4, 0.01, 100, "m",
               "θ_adj-res: smallest cell of the sector adjacency graph (Table I)")
-        .real("global_min_gain_m3", 5.0, 0.0, 1e6, "m^3",
-              "Once every sector is visited, a goal of the global phase must see this much; "
-              "otherwise the robot relocates to a frontier (equal to min_gain_m3: the paper's single "
-              "threshold)");
+        .real(
+            "global_min_gain_m3", 5.0, 0.0, 1e6, "m^3",
+            "Once every sector is visited, a goal of the global phase must see this much; "
+            "otherwise the robot relocates to a frontier (equal to min_gain_m3: the paper's single "
+            "threshold)");
   }
   if (with_surface) {
     specs
@@ -441,9 +442,9 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
 }
 
 InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(const Pose4& q_curr,
-                                                               const Aabb& gain_region_W,
-                                                               const std::optional<Vec3>& toward_W,
-                                                               double min_gain_m3) {
+                                                                const Aabb& gain_region_W,
+                                                                const std::optional<Vec3>& toward_W,
+                                                                double min_gain_m3) {
   ScopedCpuTimer timer(cpu_s_, "goal");
   std::vector<std::size_t> targets;  // goal_clusters_ inside the region
   for (std::size_t c = 0; c < goal_clusters_.size(); ++c) {
@@ -584,14 +585,13 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::relocationGoal(const
         cluster.cells_W.begin(), cluster.cells_W.end(), [&](const Vec3& a, const Vec3& b) {
           return (a - cluster.center_W).squaredNorm() < (b - cluster.center_W).squaredNorm();
         });
-    const bool chosen_before =
-        std::any_of(relocated_W_.begin(), relocated_W_.end(), [&](const Vec3& p) {
-          return (p - anchor).norm() < options_.relocation_spacing_m;
-        });
+    const bool chosen_before = std::any_of(
+        relocated_W_.begin(), relocated_W_.end(),
+        [&](const Vec3& p) { return (p - anchor).norm() < options_.relocation_spacing_m; });
     if (chosen_before) continue;
-    targets.push_back({anchor, static_cast<double>(cluster.cells_W.size()) *
-                                   std::exp(-options_.relocation_lambda *
-                                            (anchor - q_curr.p_W).norm())});
+    targets.push_back(
+        {anchor, static_cast<double>(cluster.cells_W.size()) *
+                     std::exp(-options_.relocation_lambda * (anchor - q_curr.p_W).norm())});
   }
   std::stable_sort(targets.begin(), targets.end(),
                    [](const Target& a, const Target& b) { return a.score > b.score; });
