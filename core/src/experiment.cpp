@@ -122,6 +122,11 @@ class Mission {
         plan = planner_->plan(q_);
       }
       ++plan_calls_;
+      // Every decision goes to log.txt (not the terminal): what a planner
+      // author reads first when a run goes wrong.
+      logFileOnly(fmt::format("plan {} at t {:.1f} s from ({:.2f} {:.2f} {:.2f}): {}: {}",
+                              plan_calls_, time_s_, q_.p_W.x(), q_.p_W.y(), q_.p_W.z(),
+                              toString(plan.status), plan.message));
       if (plan.status == PlanStatus::kDone) {
         measureExplored();
         terminate("planner_done", plan.message);
@@ -432,6 +437,10 @@ class Mission {
     return out.str();
   }
 
+  void logFileOnly(const std::string& text) {
+    log_sink_->log(spdlog::details::log_msg("surfscout", spdlog::level::info, text));
+  }
+
   void logProgress(double stop_fraction, double max_time_s) {
     const double wall = std::chrono::duration<double>(Clock::now() - progress_start_).count();
     // ETA from the pace of exploration so far, capped by the time limit.
@@ -450,10 +459,8 @@ class Mission {
                    formatDuration(time_s_).c_str(), 100 * explored_fraction_, path_length_m_,
                    formatDuration(std::max(0.0, eta_wall)).c_str());
       std::fflush(stderr);
-      log_sink_->log(
-          spdlog::details::log_msg("surfscout", spdlog::level::info,
-                                   fmt::format("sim {:.1f} s, explored {:.1f} %, path {:.1f} m",
-                                               time_s_, 100 * explored_fraction_, path_length_m_)));
+      logFileOnly(fmt::format("sim {:.1f} s, explored {:.1f} %, path {:.1f} m", time_s_,
+                              100 * explored_fraction_, path_length_m_));
     } else {
       logger_->info("sim {} explored {:.1f} % path {:.1f} m collisions {} ETA {} (wall)",
                     formatDuration(time_s_), 100 * explored_fraction_, path_length_m_, collisions_,

@@ -17,6 +17,9 @@ namespace surfscout {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Headings tried at a relocation pose; 8 cover the circle with any sensor of
+// more than 45 degrees horizontal field of view.
+constexpr int kRelocationYaws = 8;
 
 std::uint64_t packKey(const Eigen::Vector3i& k) {
   // 21 bits per axis, offset so negative indices pack too.
@@ -82,8 +85,8 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
                "When no goal is worth flying to: how many frontier clusters, best ranked "
                "first, are tried as a reachable relocation goal (0 = never relocate)")
       .real("relocation_lambda", 0.05, 0.0, 100.0, "1/m",
-            "Relocation ranks frontier clusters by their cell count times exp(-this * "
-            "straight distance): a large frontier is a large opening into unknown space")
+            "Relocation ranks frontier clusters by the unknown volume visible from a free pose "
+            "next to them (best of 8 headings) times exp(-this * straight distance)")
       .real("relocation_spacing_m", 2.0, 0.0, 100.0, "m",
             "A frontier cluster within this distance of an earlier relocation goal is not "
             "chosen again (it stayed a frontier: the robot cannot see past it)")
@@ -416,7 +419,7 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
       search.goal->r_search_W = inspectionRegion(q_curr, search.goal->q);
       search.goal->reason = "global goal";
       goal_ = std::move(search.goal);
-    } else if (auto relocation = relocationGoal(q_curr)) {
+    } else if (auto relocation = relocationGoal(q_curr, global_min_gain)) {
       goal_ = std::move(relocation);
       ++counts_["relocations"];
     }
@@ -569,18 +572,23 @@ void InspectionExplorer::updateGoalClusters(const Pose4& q_curr) {
   goal_clusters_ = clusterSurfacePoints(points, options_.clustering, rng_);
 }
 
-std::optional<InspectionExplorer::Goal> InspectionExplorer::relocationGoal(const Pose4& q_curr) {
+std::optional<InspectionExplorer::Goal> InspectionExplorer::relocationGoal(const Pose4& q_curr,
+                                                                           double min_gain_m3) {
   if (options_.relocation_candidates == 0) return std::nullopt;
   ScopedCpuTimer timer(cpu_s_, "relocation");
   const VolumetricMap& map = *context_.map;
+  const CollisionChecker& checker = *context_.checker;
+  const double step = map.resolution();
   struct Target {
-    Vec3 anchor_W;  // the cluster's cell nearest its centre: a curved
-                    // frontier's centre may lie in unknown space or a wall
+    Vec3 anchor_W;
+    Pose4 q;
     double score;
   };
   std::vector<Target> targets;
   for (const FrontierCluster& cluster : map.frontierClusters(context_.box_W)) {
     if (cluster.cells_W.empty()) continue;
+    // The cluster's cell nearest its centre: a curved frontier's centre may
+    // lie in unknown space or in a wall.
     const Vec3 anchor = *std::min_element(
         cluster.cells_W.begin(), cluster.cells_W.end(), [&](const Vec3& a, const Vec3& b) {
           return (a - cluster.center_W).squaredNorm() < (b - cluster.center_W).squaredNorm();
@@ -589,45 +597,53 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::relocationGoal(const
         relocated_W_.begin(), relocated_W_.end(),
         [&](const Vec3& p) { return (p - anchor).norm() < options_.relocation_spacing_m; });
     if (chosen_before) continue;
-    targets.push_back(
-        {anchor, static_cast<double>(cluster.cells_W.size()) *
-                     std::exp(-options_.relocation_lambda * (anchor - q_curr.p_W).norm())});
-  }
-  std::stable_sort(targets.begin(), targets.end(),
-                   [](const Target& a, const Target& b) { return a.score > b.score; });
-  PathCost cost(map, *context_.checker, options_.path_cost);
-  const int from = cost.addNode(q_curr);
-  const double step = map.resolution();
-  int tried = 0;
-  for (const Target& target : targets) {
-    if (tried >= options_.relocation_candidates) break;
     // A frontier cell borders unknown space, so the robot's body rarely fits
     // there with unknown blocked: look for a free pose a few cells around it.
-    std::optional<Pose4> pose;
-    const Vec3 heading = target.anchor_W - q_curr.p_W;
-    const double yaw = std::atan2(heading.y(), heading.x());
-    for (int k = 0; k <= 4 && !pose; ++k) {
-      for (int dx = -1; dx <= 1 && !pose; ++dx) {
-        for (int dy = -1; dy <= 1 && !pose; ++dy) {
-          for (int dz = -1; dz <= 1 && !pose; ++dz) {
-            const Pose4 q{target.anchor_W + k * step * Vec3(dx, dy, dz), yaw};
-            if (context_.box_W.contains(q.p_W) &&
-                context_.checker->isFree(q, UnknownPolicy::kBlocked)) {
-              pose = q;
-            }
+    std::optional<Vec3> p_W;
+    for (int k = 0; k <= 4 && !p_W; ++k) {
+      for (int dx = -1; dx <= 1 && !p_W; ++dx) {
+        for (int dy = -1; dy <= 1 && !p_W; ++dy) {
+          for (int dz = -1; dz <= 1 && !p_W; ++dz) {
+            const Vec3 p = anchor + k * step * Vec3(dx, dy, dz);
+            if (context_.box_W.contains(p) &&
+                checker.isFree(Pose4{p, 0.0}, UnknownPolicy::kBlocked))
+              p_W = p;
           }
         }
       }
     }
-    if (!pose) continue;
-    ++tried;
-    const int to = cost.addNode(*pose);
-    if (!std::isfinite(cost.cost(from, to))) continue;
+    if (!p_W) continue;
+    // What the robot would see there, not the frontier's size, decides: the
+    // free cells along a structure whose inside was never seen are frontier
+    // cells too, but a view of them shows almost nothing.
+    Target best{anchor, Pose4{*p_W, 0.0}, 0.0};
+    for (int i = 0; i < kRelocationYaws; ++i) {
+      const Pose4 q{*p_W, 2.0 * std::numbers::pi * i / kRelocationYaws};
+      if (!checker.isFree(q, UnknownPolicy::kBlocked)) continue;
+      const double gain = map.visibleUnknownVolume(q, context_.sensor, context_.box_W);
+      if (gain > best.score) {
+        best.q = q;
+        best.score = gain;
+      }
+    }
+    if (best.score < min_gain_m3) continue;
+    best.score *= std::exp(-options_.relocation_lambda * (*p_W - q_curr.p_W).norm());
+    targets.push_back(best);
+  }
+  std::stable_sort(targets.begin(), targets.end(),
+                   [](const Target& a, const Target& b) { return a.score > b.score; });
+  PathCost cost(map, checker, options_.path_cost);
+  const int from = cost.addNode(q_curr);
+  for (std::size_t i = 0;
+       i < targets.size() && i < static_cast<std::size_t>(options_.relocation_candidates); ++i) {
+    const Target& target = targets[i];
+    if (!std::isfinite(cost.cost(from, cost.addNode(target.q)))) continue;
     relocated_W_.push_back(target.anchor_W);
     Goal goal;
-    goal.q = *pose;
+    goal.q = target.q;
     goal.r_search_W = inspectionRegion(q_curr, goal.q);
-    goal.reason = "relocation to a frontier " + fmt1((pose->p_W - q_curr.p_W).norm()) + " m away";
+    goal.reason =
+        "relocation to a frontier " + fmt1((target.q.p_W - q_curr.p_W).norm()) + " m away";
     return goal;
   }
   return std::nullopt;

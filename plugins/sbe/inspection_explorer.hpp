@@ -108,7 +108,8 @@ class InspectionExplorer final : public Planner {
   };
   GoalSearch goalInRegion(const Pose4& q_curr, const Aabb& gain_region_W,
                           const std::optional<Vec3>& toward_W, double min_gain_m3);
-  std::optional<Goal> relocationGoal(const Pose4& q_curr);
+  /// The best reachable frontier view seeing at least min_gain_m3, if any.
+  std::optional<Goal> relocationGoal(const Pose4& q_curr, double min_gain_m3);
   Aabb inspectionRegion(const Pose4& q_curr, const Pose4& q_goal) const;
   bool replan(const Pose4& q_curr);
   /// The local cube of the surface analysis around q_curr, clipped to the box.

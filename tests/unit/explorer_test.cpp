@@ -210,9 +210,10 @@ TEST_F(ExplorerBehaviour, GlobalPhaseSkipsLeftoversForALargeFrontier) {
   EXPECT_THAT(relocation.message, HasSubstr("relocation to a frontier"));
 }
 
-TEST_F(ExplorerBehaviour, RelocationPrefersTheLargerFrontier) {
+TEST_F(ExplorerBehaviour, RelocationSkipsTheNearFrontierThatShowsTooLittle) {
   // Two reachable unknown regions no small tree sees: a 0.36 m^3 corner
-  // pocket near the start and a large block behind a wall at the far end.
+  // pocket near the start (less than min_gain_m3 to see from anywhere) and a
+  // large block behind a wall at the far end.
   map_.fill(kBox, CellState::kFree);
   map_.fill(Aabb{Vec3(0, 9.4, 0), Vec3(0.6, 10, 1)}, CellState::kUnknown);
   map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
