@@ -130,7 +130,7 @@ InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
   };
 
   InspectionTour tour;
-  while (true) {
+  for (int round = 1;; ++round) {
     // The problem over the candidates still in: node n is candidate active[n].
     std::vector<int> active{0, 1};
     std::vector<std::vector<int>> clusters{{0}, {1}};
@@ -177,7 +177,7 @@ InspectionTour solveTour(const Pose4& q_curr, const Pose4& q_goal,
         stranded.push_back(v);
       }
     }
-    const bool time_left = remainingS() > 0;
+    const bool time_left = remainingS() > 0 && round < kMaxLazyTourRounds;
     if (learned && time_left) continue;
     if (!stranded.empty()) {
       // Configurations on pathless legs that are cut off from q_curr or q_goal

@@ -227,6 +227,9 @@ struct InspectionTour {
   double cost_m = 0;  // length of `waypoints`
 };
 
+/// Solve-and-evaluate rounds of planSurfaceTour and orderViews at most.
+inline constexpr int kMaxLazyTourRounds = 32;
+
 /// IV.D step 3: the GTSP visiting one sample of each cluster's set, from
 /// q_curr (fixed start) to q_goal (fixed end), costs from `path_cost` (which
 /// gets every configuration as a node). The solver must accept clusters
@@ -240,10 +243,12 @@ struct InspectionTour {
 /// a solve on the full matrix would find, since every other tour only looked
 /// cheaper). A tour leg with no path makes its samples that cannot be reached
 /// from q_curr or cannot reach q_goal leave the problem; a set left empty is
-/// reported in `dropped`. budget_s bounds the whole call (solves and
-/// evaluations); running out returns the last tour, exactly costed, with
-/// kTimeout. kInvalid (with a message) when q_goal is unreachable or the
-/// solver fails.
+/// reported in `dropped`. At most kMaxLazyTourRounds rounds are solved, so
+/// the result does not depend on the machine's speed; budget_s (wall clock)
+/// is a safety limit on the whole call (solves and evaluations), and running
+/// out of either returns the last tour, exactly costed, with kTimeout. Only
+/// the wall-clock limit makes a result depend on the machine. kInvalid (with a message) when q_goal
+/// is unreachable or the solver fails.
 InspectionTour planSurfaceTour(const Pose4& q_curr, const Pose4& q_goal,
                                const std::vector<std::vector<Pose4>>& samples_per_cluster,
                                TourSolver& solver, PathCost& path_cost, double budget_s);
