@@ -113,6 +113,10 @@ ParamSpecs octomapSpecs() {
       .real("clamp_max", 0.97, 0.001, 0.999, "", "upper clamping bound of occupancy probability")
       .real("occupancy_threshold", 0.5, 0.001, 0.999, "",
             "cells above this probability are occupied, below it free")
+      .boolean("keep_occupied", true,
+               "rays never free a cell that is occupied: in a static world a cell with a "
+               "return holds surface, and rays grazing a wall pass through the corners of its "
+               "cells without hitting it, which otherwise carves thin walls away")
       .boolean("discretize", true,
                "cast one ray per endpoint cell instead of one per pixel (much faster, "
                "nearly identical map)")
@@ -132,6 +136,7 @@ class OctomapMap final : public VolumetricMap {
   explicit OctomapMap(const ParamSet& params)
       : tree_(params.getDouble("resolution_m")),
         discretize_(params.getBool("discretize")),
+        keep_occupied_(params.getBool("keep_occupied")),
         gain_rays_h_(static_cast<int>(params.getInt("max_gain_rays_h"))),
         gain_rays_v_(static_cast<int>(params.getInt("max_gain_rays_v"))),
         frontier_min_cluster_size_(
@@ -227,7 +232,12 @@ class OctomapMap final : public VolumetricMap {
     // passes over the whole tree every frame (2.5x slower in a 50x32x12 m box).
     constexpr bool kLazyEval = false;
     for (const OcTreeKey& key : free_keys) {
-      if (box_keys_.contains(key)) tree_.updateNode(key, false, kLazyEval);
+      if (!box_keys_.contains(key)) continue;
+      if (keep_occupied_) {
+        const octomap::OcTreeNode* node = tree_.search(key);
+        if (node && tree_.isNodeOccupied(node)) continue;
+      }
+      tree_.updateNode(key, false, kLazyEval);
     }
     for (const OcTreeKey& key : occupied_keys) {
       if (box_keys_.contains(key)) tree_.updateNode(key, true, kLazyEval);
@@ -452,6 +462,7 @@ class OctomapMap final : public VolumetricMap {
   Lifecycle lifecycle_{"OctomapMap"};
   octomap::OcTree tree_;
   bool discretize_;
+  bool keep_occupied_;
   int gain_rays_h_;
   int gain_rays_v_;
   std::size_t frontier_min_cluster_size_;

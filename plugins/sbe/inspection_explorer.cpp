@@ -20,6 +20,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Headings tried at a relocation pose; 8 cover the circle with any sensor of
 // more than 45 degrees horizontal field of view.
 constexpr int kRelocationYaws = 8;
+// Candidate goals this close to one whose path was not found are skipped.
+constexpr double kUnreachableRadiusM = 0.5;
 
 std::uint64_t packKey(const Eigen::Vector3i& k) {
   // 21 bits per axis, offset so negative indices pack too.
@@ -339,6 +341,7 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
       } else if (path_.empty()) {
         result.status = PlanStatus::kFailed;
         result.message = "no path to the goal (" + goal_->reason + "); choosing another";
+        unreachable_W_.push_back(goal_->q.p_W);
         goal_.reset();
         return result;
       } else {
@@ -522,6 +525,12 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(const Pose4& q_c
     std::stable_sort(all.begin(), all.end(),
                      [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
     for (const Candidate& c : all) {
+      // A goal whose path was not found once is not tried again: the same
+      // search from the same place would only choose it again.
+      const bool failed_before =
+          std::any_of(unreachable_W_.begin(), unreachable_W_.end(),
+                      [&](const Vec3& p) { return (p - c.q.p_W).norm() < kUnreachableRadiusM; });
+      if (failed_before) continue;
       if (!c.in_tree) {
         if (!cost) cost.emplace(*context_.map, *context_.checker, options_.path_cost);
         const int from = cost->addNode(q_curr);
@@ -785,12 +794,18 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
           planSurfaceTour(q_curr, goal.q, samples,
                           CoverConstraints{clusters, options_.dual, sensor, goal.r_search_W},
                           *gtsp_, cost, options_.tour_budget_s);
-      if (tour.status == TourStatus::kInvalid) return false;
-      surface_views = tour.views;
-      surface_path = tour.waypoints;
-      std::vector<SurfaceCluster> kept;
-      for (const int source : tour.view_sources) kept.push_back(clusters[source]);
-      clusters = std::move(kept);
+      if (tour.status == TourStatus::kInvalid) {
+        // No tour through the views (e.g. q_goal is only reachable by a
+        // passage the tour's legs miss): the direct path below still may be.
+        ++counts_["surface_tours_failed"];
+        clusters.clear();
+      } else {
+        surface_views = tour.views;
+        surface_path = tour.waypoints;
+        std::vector<SurfaceCluster> kept;
+        for (const int source : tour.view_sources) kept.push_back(clusters[source]);
+        clusters = std::move(kept);
+      }
     }
   }
   if (surface_path.empty()) {
@@ -821,7 +836,12 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
     ScopedCpuTimer timer(cpu_s_, "tsp");
     ordered = orderViews(q_curr, goal.q, views, *tsp_, cost, options_.tour_budget_s);
   }
-  if (ordered.status == TourStatus::kInvalid || ordered.waypoints.empty()) return false;
+  if (ordered.status == TourStatus::kInvalid || ordered.waypoints.empty()) {
+    // The frontier views cannot all be toured: fly the surface part alone.
+    ++counts_["frontier_tours_failed"];
+    frontiers.clear();
+    ordered.waypoints = surface_path;
+  }
 
   {
     ScopedCpuTimer timer(cpu_s_, "shortening");

@@ -156,8 +156,9 @@ class InspectionExplorer final : public Planner {
   std::vector<SurfaceCluster> goal_clusters_;
   /// lowConfidence() of the current plan() call: the region and its points.
   std::optional<std::pair<Aabb, std::vector<SurfacePoint>>> analysis_cache_;
-  std::vector<Vec3> inspected_W_;  // surface targets of the goals reached
-  std::vector<Vec3> relocated_W_;  // frontier anchors already chosen as relocation goals
+  std::vector<Vec3> inspected_W_;    // surface targets of the goals reached
+  std::vector<Vec3> relocated_W_;    // frontier anchors already chosen as relocation goals
+  std::vector<Vec3> unreachable_W_;  // goals whose path was not found
 
   std::map<std::string, double> cpu_s_;
   LatencyRecorder replan_latency_;

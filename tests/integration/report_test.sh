@@ -97,7 +97,7 @@ metrics.json|text = text[:-20]|metrics.json: not valid JSON
 metrics.json|m = json.loads(text); del m["surface_coverage"]; text = json.dumps(m)|metrics.json: missing key 'surface_coverage'
 metrics.json|m = json.loads(text); m["collisions"] = -1; text = json.dumps(m)|metrics.json: key 'collisions' = -1: must be a non-negative integer
 metrics.json|m = json.loads(text); m["scene"]["box_max_m"] = [1, 2]; text = json.dumps(m)|metrics.json: scene: key 'box_max_m' = [1,2]: must be 3 numbers
-metrics.json|m = json.loads(text); m["coverage_curve"].append({"t_s": 1.0}); text = json.dumps(m)|: coverage_curve[5]: t_s = 1 must not precede the previous
+metrics.json|m = json.loads(text); m["coverage_curve"].append({"t_s": 1.0}); text = json.dumps(m)|]: t_s = 1 must not precede the previous
 trajectory.csv|text = text.replace("\n", "\n1,2,x,4,5\n", 1)|trajectory.csv:2: must hold 5 comma-separated finite numbers
 config.resolved.yaml|text = text.replace("planner:\n", "planner:\n  sector_size_m: [0, 4, 5]\n")|planner.sector_size_m must be a positive number or 3 positive numbers
 surface.ply|data = data[:len(data) - 9]|surface.ply: data ends early

@@ -1,6 +1,7 @@
 // What the octomap plugin adds to the VolumetricMap contract (that part is the
 // conformance suite's): its cross-parameter rule, its box checks, the .bt
-// format, discretised vs per-pixel insertion and frontier cluster filtering.
+// format, discretised vs per-pixel insertion, occupied cells that rays do not
+// free, and frontier cluster filtering.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -126,6 +127,32 @@ TEST_F(OctomapMapTest, FrontierClustersBelowTheMinimumSizeAreDropped) {
   for (const auto& c : clusters) largest = std::max(largest, c.cells_W.size());
   EXPECT_LT(largest, 1000000u);
   EXPECT_TRUE(none->frontierClusters(kBox_W).empty());
+}
+
+TEST_F(OctomapMapTest, RaysPassingThroughAnOccupiedCellLeaveItOccupiedUnlessAskedOtherwise) {
+  // The wall's cells, then rays through them to a wall further away: the
+  // grazing-ray case in its plainest form (a static world cannot do this).
+  auto kept = create();
+  auto freed = create("keep_occupied", false);
+  DepthImage further = wallFrame();
+  further.depth_m.assign(further.depth_m.size(), 6.0f);
+  std::set<std::tuple<double, double, double>> wall;
+  for (auto* map : {kept.get(), freed.get()}) {
+    map->setup(kBox_W);
+    map->integrate(wallFrame());
+    wall = cellsIn(*map, CellState::kOccupied);
+    for (int i = 0; i < 3; ++i) map->integrate(further);
+  }
+  ASSERT_FALSE(wall.empty());
+  const auto still_kept = cellsIn(*kept, CellState::kOccupied);
+  const auto still_freed = cellsIn(*freed, CellState::kOccupied);
+  std::size_t kept_count = 0, freed_count = 0;
+  for (const auto& c : wall) {
+    kept_count += still_kept.count(c);
+    freed_count += still_freed.count(c);
+  }
+  EXPECT_EQ(kept_count, wall.size());
+  EXPECT_LT(static_cast<double>(freed_count), 0.5 * static_cast<double>(wall.size()));
 }
 
 }  // namespace
