@@ -49,6 +49,10 @@ ParamSpecs runParamSpecs() {
       .boolean("save_octomap", true, "Write the final map as octomap.bt")
       .real("coverage_threshold_m", 0.05, 0.001, 10.0, "m",
             "A ground-truth surface point is observed within this distance of a reconstructed one")
+      .real("ground_truth_min_passage_m", 0.9, 0.0, 100.0, "m",
+            "True free space counts only what lies near where a robot needing passages this "
+            "wide can fly (default: the Firefly's 0.7 m plus 0.1 m margins); space behind "
+            "narrower gaps is reported as inaccessible. 0 = every voxel the flood fill reaches")
       .real("ground_truth_spacing_m", 0.01, 0.002, 1.0, "m",
             "Spacing of the ground-truth surface samples (well below coverage_threshold_m)")
       .real("coverage_curve_interval_s", 300, 1, 1e6, "s",
@@ -183,13 +187,14 @@ class Mission {
     checker_->setup(robot_, *map_);
     {
       ScopedCpuTimer timer(cpu_s_, "ground_truth");
-      free_gt_ =
-          computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W, map_->resolution());
+      free_gt_ = computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W, map_->resolution(),
+                                  root.getSection("run").getDouble("ground_truth_min_passage_m"));
     }
     logger_->info(
         "ground truth: {:.1f} m^3 free and reachable, {:.1f} m^3 structure, {:.1f} m^3 "
-        "enclosed (excluded)",
-        free_gt_.free_volume_m3, free_gt_.structure_volume_m3, free_gt_.enclosed_volume_m3);
+        "enclosed and {:.1f} m^3 behind passages too narrow for the robot (excluded)",
+        free_gt_.free_volume_m3, free_gt_.structure_volume_m3, free_gt_.enclosed_volume_m3,
+        free_gt_.inaccessible_volume_m3);
     markStartFree(root.getSection("run").getDouble("start_free_radius_m"));
     {
       ScopedCpuTimer timer(cpu_s_, "ground_truth");
@@ -525,7 +530,8 @@ class Mission {
              {"box_max_m", {scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z()}},
              {"true_free_volume_m3", free_gt_.free_volume_m3},
              {"structure_volume_m3", free_gt_.structure_volume_m3},
-             {"enclosed_volume_m3", free_gt_.enclosed_volume_m3}};
+             {"enclosed_volume_m3", free_gt_.enclosed_volume_m3},
+             {"inaccessible_volume_m3", free_gt_.inaccessible_volume_m3}};
     metrics["planner"] = config_.root.getPlugin("planner").type;
     metrics["surface_coverage"] = coverage_.surface_coverage;
     metrics["observable_coverage"] = coverage_.observable_coverage;

@@ -163,13 +163,112 @@ bool FreeSpaceGroundTruth::isFree(const Vec3& p_W) const {
                    static_cast<std::size_t>(dims.y()) * index.z())] != 0;
 }
 
+namespace {
+
+/// computeFreeSpace's passage rule on a finished flood fill: keeps in
+/// truth.free only the reachable voxels within r + 1 steps of the voxels the
+/// robot fits around (no structure within r voxels, Chebyshev) that are
+/// connected to the start.
+void restrictToAccessible(FreeSpaceGroundTruth& truth, const std::vector<std::uint8_t>& state,
+                          std::size_t start_cell, int r) {
+  const Eigen::Vector3i& dims = truth.dims;
+  const std::size_t total = truth.free.size();
+  const auto linear = [&](int i, int j, int k) {
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(dims.x()) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims.y()) * k);
+  };
+  std::vector<std::uint8_t> near(total, 0);  // within r voxels of structure
+  for (int k = 0; k < dims.z(); ++k) {
+    for (int j = 0; j < dims.y(); ++j) {
+      for (int i = 0; i < dims.x(); ++i) {
+        if (state[linear(i, j, k)] != kStructure) continue;
+        for (int c = std::max(0, k - r); c <= std::min(dims.z() - 1, k + r); ++c) {
+          for (int b = std::max(0, j - r); b <= std::min(dims.y() - 1, j + r); ++b) {
+            for (int a = std::max(0, i - r); a <= std::min(dims.x() - 1, i + r); ++a) {
+              near[linear(a, b, c)] = 1;
+            }
+          }
+        }
+      }
+    }
+  }
+  // Breadth-first over the reachable voxels; `through` says which voxels a
+  // search may enter, `depth` bounds it. Returns the voxels in visit order
+  // with their step counts in `steps`.
+  std::vector<int> steps(total, -1);
+  std::vector<std::size_t> queue;
+  const auto search = [&](const std::vector<std::size_t>& seeds, auto through, int depth) {
+    queue.clear();
+    for (std::size_t s : seeds) {
+      if (steps[s] >= 0) continue;
+      steps[s] = 0;
+      queue.push_back(s);
+    }
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::size_t cell = queue[head];
+      if (steps[cell] >= depth) continue;
+      const int i = static_cast<int>(cell % static_cast<std::size_t>(dims.x()));
+      const int j = static_cast<int>((cell / static_cast<std::size_t>(dims.x())) %
+                                     static_cast<std::size_t>(dims.y()));
+      const int k = static_cast<int>(
+          cell / (static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y())));
+      const int offsets[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                 {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+      for (const auto& o : offsets) {
+        const int a = i + o[0], b = j + o[1], c = k + o[2];
+        if (a < 0 || b < 0 || c < 0 || a >= dims.x() || b >= dims.y() || c >= dims.z()) continue;
+        const std::size_t next = linear(a, b, c);
+        if (steps[next] >= 0 || !truth.free[next] || !through(next)) continue;
+        steps[next] = steps[cell] + 1;
+        queue.push_back(next);
+      }
+    }
+  };
+  // The fitting voxel nearest the start (the start itself may sit close to
+  // the structure).
+  constexpr int kUnbounded = std::numeric_limits<int>::max();
+  search(
+      {start_cell}, [](std::size_t) { return true; }, kUnbounded);
+  std::size_t seed = total;
+  for (std::size_t cell : queue) {
+    if (!near[cell]) {
+      seed = cell;
+      break;
+    }
+  }
+  if (seed == total) {
+    throw SceneError(
+        "free-space ground truth: no voxel reachable from the start is clear of the structure by " +
+        std::to_string(r) + " voxels (run.ground_truth_min_passage_m too large for this scene?)");
+  }
+  std::fill(steps.begin(), steps.end(), -1);
+  search(
+      {seed}, [&](std::size_t cell) { return !near[cell]; }, kUnbounded);
+  const std::vector<std::size_t> core = queue;
+  std::fill(steps.begin(), steps.end(), -1);
+  search(
+      core, [](std::size_t) { return true; }, r + 1);
+  std::vector<std::uint8_t> accessible(total, 0);
+  for (std::size_t cell : queue) accessible[cell] = 1;
+  truth.free = std::move(accessible);
+  truth.free_count = queue.size();
+}
+
+}  // namespace
+
 bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box) {
   const Vec3 center = box.center();
   return overlapsCenteredBox(a - center, b - center, c - center, 0.5 * box.size());
 }
 
 FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& box_W,
-                                      const Vec3& start_W, double resolution_m) {
+                                      const Vec3& start_W, double resolution_m,
+                                      double min_passage_m) {
+  if (!(min_passage_m >= 0.0) || !std::isfinite(min_passage_m)) {
+    throw SceneError("free-space ground truth: minimum passage " + std::to_string(min_passage_m) +
+                     " m must be >= 0");
+  }
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
     throw SceneError("free-space ground truth: resolution " + std::to_string(resolution_m) +
                      " m must be positive");
@@ -251,12 +350,19 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
     if (state[cell] == kReached) truth.free[cell] = 1;
     if (state[cell] == kStructure) ++structure_count;
   }
-  truth.free_count = queue.size();
+  const std::size_t reached_count = queue.size();
+  truth.free_count = reached_count;
   const double voxel_volume_m3 = resolution_m * resolution_m * resolution_m;
+  const int r = static_cast<int>(std::floor((min_passage_m / resolution_m - 1.0) / 2.0 + 1e-9));
+  if (r > 0) {
+    restrictToAccessible(truth, state, start_cell, r);
+    truth.inaccessible_volume_m3 =
+        static_cast<double>(reached_count - truth.free_count) * voxel_volume_m3;
+  }
   truth.free_volume_m3 = static_cast<double>(truth.free_count) * voxel_volume_m3;
   truth.structure_volume_m3 = static_cast<double>(structure_count) * voxel_volume_m3;
   truth.enclosed_volume_m3 =
-      static_cast<double>(total - structure_count - truth.free_count) * voxel_volume_m3;
+      static_cast<double>(total - structure_count - reached_count) * voxel_volume_m3;
   return truth;
 }
 

@@ -150,6 +150,41 @@ TEST(FreeSpace, GridHoldsTheWholeVoxelsOfTheBox) {
             36u);
 }
 
+/// A rectangle in the plane x = x_m.
+void addQuadX(TriangleMesh& mesh, double x_m, double y0, double y1, double z0, double z1) {
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (const auto& [y, z] : {std::pair{y0, z0}, {y1, z0}, {y1, z1}, {y0, z1}})
+    mesh.vertices.emplace_back(static_cast<float>(x_m), static_cast<float>(y),
+                               static_cast<float>(z));
+  mesh.triangles.emplace_back(base, base + 1, base + 2);
+  mesh.triangles.emplace_back(base, base + 2, base + 3);
+}
+
+TEST(FreeSpace, SpaceBehindAGapNarrowerThanThePassageIsInaccessible) {
+  // A wall through voxel layer x = 6 with a 2 x 2 voxel (0.5 m) hole.
+  TriangleMesh mesh;
+  addQuadX(mesh, 1.625, -1, 1.24, -1, 4);
+  addQuadX(mesh, 1.625, 1.76, 4, -1, 4);
+  addQuadX(mesh, 1.625, 1.24, 1.76, -1, 1.24);
+  addQuadX(mesh, 1.625, 1.24, 1.76, 1.76, 4);
+  const Vec3 start(0.5, 0.5, 0.5);
+  const FreeSpaceGroundTruth plain = computeFreeSpace(mesh, kBox, start, kRes);
+  EXPECT_EQ(plain.free_count, 1728u - 144u + 4u);
+  EXPECT_EQ(plain.inaccessible_volume_m3, 0.0);
+  // 0.9 m needs 3 x 3 x 3 clear voxels: the hole is too small. Layers 7-11
+  // lie behind it; the hole itself is within two steps of the fitting voxels.
+  const FreeSpaceGroundTruth robot = computeFreeSpace(mesh, kBox, start, kRes, 0.9);
+  EXPECT_EQ(robot.free_count, plain.free_count - 5u * 144u);
+  EXPECT_EQ(voxels(robot.inaccessible_volume_m3), 5u * 144u);
+  EXPECT_EQ(robot.enclosed_volume_m3, plain.enclosed_volume_m3);
+  EXPECT_FALSE(robot.isFree(Vec3(2.5, 0.5, 0.5)));
+  EXPECT_TRUE(robot.isFree(Vec3(1.625, 1.4, 1.4)));  // in the hole
+  // A 0.6 m passage fits through it.
+  EXPECT_EQ(computeFreeSpace(mesh, kBox, start, kRes, 0.6).free_count, plain.free_count);
+  EXPECT_THROW(computeFreeSpace(mesh, kBox, start, kRes, -1.0), SceneError);
+  EXPECT_THROW(computeFreeSpace(mesh, kBox, start, kRes, 10.0), SceneError);  // fits nowhere
+}
+
 TEST(FreeSpace, CountMappedFreeAsksThePredicateAboutFreeVoxelCentres) {
   TriangleMesh mesh;
   addCube(mesh, Vec3::Constant(1.125), Vec3::Constant(1.875));

@@ -31,6 +31,10 @@ struct FreeSpaceGroundTruth {
   double free_volume_m3 = 0;       // free_count voxels
   double structure_volume_m3 = 0;  // voxels whose closed cube intersects a triangle
   double enclosed_volume_m3 = 0;   // non-structure voxels not reachable from the start
+  /// Reachable voxels left out because the robot cannot get near them: they
+  /// lie behind gaps narrower than min_passage_m (e.g. cracks into a closed
+  /// hall). Not in free_count; 0 when min_passage_m is 0.
+  double inaccessible_volume_m3 = 0;
 
   /// Index of the voxel holding p_W. Points outside the grid give an index
   /// outside [0, dims) on the offending axis (clamped to -1 or dims).
@@ -47,12 +51,23 @@ bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aa
 
 /// Voxelises `box_W` at `resolution_m`, marks structure voxels (exact
 /// triangle-cube overlap), and flood-fills (6-connected) the free space from
-/// the voxel of `start_W`. Triangles outside the box are ignored. Throws
-/// SceneError when the resolution is not positive, the box is empty, the grid
-/// would exceed 2^31 voxels, the start lies outside the box, or the start
-/// voxel is structure. Cost: O(voxels + surface area / resolution^2).
+/// the voxel of `start_W`. Triangles outside the box are ignored.
+///
+/// With min_passage_m > 0, the free space is what a robot needing passages
+/// that wide can get near: a voxel "fits" the robot when the cube of
+/// (2r + 1)^3 voxels around it, r = floor((min_passage_m / resolution_m - 1)
+/// / 2), holds no structure; the fitting voxels 6-connected to the start (or
+/// to the fitting voxel nearest it) are flood-filled, and the free space is
+/// every reachable voxel at most r + 1 steps from them. What lies behind a
+/// narrower gap is inaccessible_volume_m3. 0 keeps the plain flood fill.
+///
+/// Throws SceneError when the resolution is not positive, the box is empty,
+/// the grid would exceed 2^31 voxels, the start lies outside the box, the
+/// start voxel is structure, or no voxel reachable from the start fits the
+/// robot. Cost: O(voxels + surface area / resolution^2).
 FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& box_W,
-                                      const Vec3& start_W, double resolution_m);
+                                      const Vec3& start_W, double resolution_m,
+                                      double min_passage_m = 0.0);
 
 /// How many ground-truth free voxels have a centre that `is_known_free` calls
 /// free (the explored fraction's numerator). Calls the predicate once per free
