@@ -123,7 +123,8 @@ Aabb evaluationBox(const EvalOptions& options, const Scene& scene, bool builtin)
 bool voxelIsOpen(const TriangleMesh& mesh, const Aabb& box, const Vec3& p_W) {
   Vec3 index;
   for (int axis = 0; axis < 3; ++axis) {
-    const double cells = std::ceil(box.size()[axis] / kFreeSpaceResolution_m);
+    const double cells =
+        std::max(1.0, std::floor(box.size()[axis] / kFreeSpaceResolution_m + 1e-9));
     index[axis] =
         std::min(std::floor((p_W[axis] - box.min[axis]) / kFreeSpaceResolution_m), cells - 1.0);
   }
@@ -209,6 +210,7 @@ nlohmann::ordered_json toJson(const CoverageResult& result, const SurfaceGroundT
   out["flood_seed_m"] = std::array<double, 3>{seed.x(), seed.y(), seed.z()};
   out["free_volume_m3"] = free_space.free_volume_m3;
   out["enclosed_volume_m3"] = free_space.enclosed_volume_m3;
+  out["inaccessible_volume_m3"] = free_space.inaccessible_volume_m3;
   out["mesh"] = options.mesh;
   out["points"] = options.points.string();
   return out;
@@ -229,6 +231,11 @@ CLI::App* addEvalSubcommand(CLI::App& app, EvalOptions& options) {
                    "x y z (m): seed of the free-space flood fill; default: a builtin's start, "
                    "or the first free voxel at the box's top centre or corners")
       ->expected(3);
+  eval->add_option("--min-passage", options.min_passage_m,
+                   "Free space counts only what lies near where a robot needing passages this "
+                   "wide (m) can fly, as run.ground_truth_min_passage_m; 0 = the whole flood fill")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   eval->add_option("--points", options.points, "The reconstruction: PLY of surface points")
       ->required();
   eval->add_option("--threshold", options.threshold_m, "Observed-point distance (m)")
@@ -265,7 +272,8 @@ int runEvalCommand(const EvalOptions& options, std::ostream& out, std::ostream& 
     const Vec3 seed = floodSeed(options, scene, box, builtin);
     FreeSpaceGroundTruth free_space;
     try {
-      free_space = computeFreeSpace(scene.mesh_W, box, seed, kFreeSpaceResolution_m);
+      free_space =
+          computeFreeSpace(scene.mesh_W, box, seed, kFreeSpaceResolution_m, options.min_passage_m);
     } catch (const SceneError& e) {
       throw InputError(std::string("--start: ") + e.what());
     }

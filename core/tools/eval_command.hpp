@@ -20,6 +20,7 @@ struct EvalOptions {
   std::filesystem::path points;  // the reconstruction, PLY
   double threshold_m = 0.05;     // observed-point distance
   double spacing_m = 0.01;       // ground-truth sampling lattice
+  double min_passage_m = 0.9;    // computeFreeSpace's passage rule, as in a run
 };
 
 /// Declares the `eval` subcommand and its flags on `app`, bound to `options`
