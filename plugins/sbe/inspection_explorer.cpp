@@ -94,7 +94,10 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
             "chosen again (it stayed a frontier: the robot cannot see past it)")
       .integer("done_after_empty_goals", 3, 1, 1000, "",
                "Report done after this many goal searches in a row found nothing")
-      .real("tour_budget_s", 1.0, 0.001, 3600, "s", "Wall-clock budget of one tour solve")
+      .real("tour_budget_s", 30.0, 0.001, 3600, "s",
+            "Wall-clock safety limit of one tour solve with its path evaluations; the solver's "
+            "restarts and at most 32 lazy rounds bound it normally. A solve that hits it depends "
+            "on the machine's speed, and the run is no longer reproducible")
       .real("goal_tolerance_m", 0.05, 1e-6, 10.0, "m", "Distance at which a goal counts as reached")
       .real("astar_margin_m", 2.0, 0.0, 1000.0, "m",
             "A* edge costs: the search box around both ends grows by this first")

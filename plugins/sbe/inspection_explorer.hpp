@@ -52,7 +52,7 @@ struct ExplorerOptions {
   double relocation_lambda = 0.05;  // 1/m
   double relocation_spacing_m = 2.0;
   int done_after_empty_goals = 3;
-  double tour_budget_s = 1.0;
+  double tour_budget_s = 30.0;
   ClusteringOptions clustering;
   DualSamplingOptions dual;
   PrimalSamplingOptions primal;
