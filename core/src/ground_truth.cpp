@@ -165,6 +165,48 @@ bool FreeSpaceGroundTruth::isFree(const Vec3& p_W) const {
 
 namespace {
 
+constexpr int kUnbounded = std::numeric_limits<int>::max();
+
+/// 6-connected breadth-first search over a grid of `dims` (x fastest) from
+/// `seeds`, entering the voxels `enter` admits, at most `max_steps` steps from
+/// a seed. Returns the voxels reached, seeds first, in visit order: the first
+/// one meeting a condition is the nearest.
+template <class Enter>
+std::vector<std::size_t> breadthFirst(const Eigen::Vector3i& dims,
+                                      const std::vector<std::size_t>& seeds, const Enter& enter,
+                                      int max_steps) {
+  const std::size_t nx = static_cast<std::size_t>(dims.x());
+  const std::size_t ny = static_cast<std::size_t>(dims.y());
+  const std::size_t nz = static_cast<std::size_t>(dims.z());
+  const std::size_t stride_z = nx * ny;
+  std::vector<int> steps(stride_z * nz, -1);
+  std::vector<std::size_t> queue;
+  for (std::size_t s : seeds) {
+    if (steps[s] >= 0) continue;
+    steps[s] = 0;
+    queue.push_back(s);
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t cell = queue[head];
+    if (steps[cell] >= max_steps) continue;
+    const auto visit = [&](std::size_t next) {
+      if (steps[next] >= 0 || !enter(next)) return;
+      steps[next] = steps[cell] + 1;
+      queue.push_back(next);
+    };
+    const std::size_t i = cell % nx;
+    const std::size_t j = (cell / nx) % ny;
+    const std::size_t k = cell / stride_z;
+    if (i > 0) visit(cell - 1);
+    if (i + 1 < nx) visit(cell + 1);
+    if (j > 0) visit(cell - nx);
+    if (j + 1 < ny) visit(cell + nx);
+    if (k > 0) visit(cell - stride_z);
+    if (k + 1 < nz) visit(cell + stride_z);
+  }
+  return queue;
+}
+
 /// computeFreeSpace's passage rule on a finished flood fill: keeps in
 /// truth.free only the reachable voxels within r + 1 steps of the voxels the
 /// robot fits around (no structure within r voxels, Chebyshev) that are
@@ -193,69 +235,40 @@ void restrictToAccessible(FreeSpaceGroundTruth& truth, const std::vector<std::ui
       }
     }
   }
-  // Breadth-first over the reachable voxels; `through` says which voxels a
-  // search may enter, `depth` bounds it. Returns the voxels in visit order
-  // with their step counts in `steps`.
-  std::vector<int> steps(total, -1);
-  std::vector<std::size_t> queue;
-  const auto search = [&](const std::vector<std::size_t>& seeds, auto through, int depth) {
-    queue.clear();
-    for (std::size_t s : seeds) {
-      if (steps[s] >= 0) continue;
-      steps[s] = 0;
-      queue.push_back(s);
-    }
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const std::size_t cell = queue[head];
-      if (steps[cell] >= depth) continue;
-      const int i = static_cast<int>(cell % static_cast<std::size_t>(dims.x()));
-      const int j = static_cast<int>((cell / static_cast<std::size_t>(dims.x())) %
-                                     static_cast<std::size_t>(dims.y()));
-      const int k = static_cast<int>(
-          cell / (static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y())));
-      const int offsets[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                 {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-      for (const auto& o : offsets) {
-        const int a = i + o[0], b = j + o[1], c = k + o[2];
-        if (a < 0 || b < 0 || c < 0 || a >= dims.x() || b >= dims.y() || c >= dims.z()) continue;
-        const std::size_t next = linear(a, b, c);
-        if (steps[next] >= 0 || !truth.free[next] || !through(next)) continue;
-        steps[next] = steps[cell] + 1;
-        queue.push_back(next);
-      }
-    }
-  };
+  const auto reachable = [&](std::size_t cell) { return truth.free[cell] != 0; };
   // The fitting voxel nearest the start (the start itself may sit close to
   // the structure).
-  constexpr int kUnbounded = std::numeric_limits<int>::max();
-  search(
-      {start_cell}, [](std::size_t) { return true; }, kUnbounded);
-  std::size_t seed = total;
-  for (std::size_t cell : queue) {
-    if (!near[cell]) {
-      seed = cell;
-      break;
-    }
-  }
-  if (seed == total) {
+  const std::vector<std::size_t> around_start =
+      breadthFirst(dims, {start_cell}, reachable, kUnbounded);
+  const auto seed = std::find_if(around_start.begin(), around_start.end(),
+                                 [&](std::size_t cell) { return !near[cell]; });
+  if (seed == around_start.end()) {
     throw SceneError(
         "free-space ground truth: no voxel reachable from the start is clear of the structure by " +
         std::to_string(r) + " voxels (run.ground_truth_min_passage_m too large for this scene?)");
   }
-  std::fill(steps.begin(), steps.end(), -1);
-  search(
-      {seed}, [&](std::size_t cell) { return !near[cell]; }, kUnbounded);
-  const std::vector<std::size_t> core = queue;
-  std::fill(steps.begin(), steps.end(), -1);
-  search(
-      core, [](std::size_t) { return true; }, r + 1);
-  std::vector<std::uint8_t> accessible(total, 0);
-  for (std::size_t cell : queue) accessible[cell] = 1;
-  truth.free = std::move(accessible);
-  truth.free_count = queue.size();
+  const std::vector<std::size_t> core = breadthFirst(
+      dims, {*seed}, [&](std::size_t cell) { return reachable(cell) && !near[cell]; }, kUnbounded);
+  const std::vector<std::size_t> accessible = breadthFirst(dims, core, reachable, r + 1);
+  std::vector<std::uint8_t> free(total, 0);
+  for (std::size_t cell : accessible) free[cell] = 1;
+  truth.free = std::move(free);
+  truth.free_count = accessible.size();
 }
 
 }  // namespace
+
+Vec3 freeSpaceGridCells(const Aabb& box_W, double resolution_m) {
+  // Whole voxels only: the map keeps the cells whose centres lie in the box,
+  // and a voxel of a partial last layer has its centre in a cell just outside
+  // it whenever the map's grid is not aligned with the box, so no explorer
+  // could ever map it.
+  return (box_W.size() / resolution_m + Vec3::Constant(kCandidateSlack))
+      .array()
+      .floor()
+      .max(1.0)
+      .matrix();
+}
 
 bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box) {
   const Vec3 center = box.center();
@@ -284,20 +297,13 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
   FreeSpaceGroundTruth truth;
   truth.resolution_m = resolution_m;
   truth.box_W = box_W;
-  double voxel_total = 1.0;
-  for (int axis = 0; axis < 3; ++axis) {
-    // Whole voxels only: the map keeps the cells whose centres lie in the box,
-    // and a voxel of a partial last layer has its centre in a cell just outside
-    // it whenever the map's grid is not aligned with the box, so no explorer
-    // could ever map it.
-    const double cells = std::floor(box_W.size()[axis] / resolution_m + kCandidateSlack);
-    voxel_total *= std::max(cells, 1.0);
-    if (voxel_total > kMaxVoxels) {
-      throw SceneError("free-space ground truth: box " + formatBox(box_W) + " at " +
-                       std::to_string(resolution_m) + " m exceeds 2^31 voxels");
-    }
-    truth.dims[axis] = static_cast<int>(std::max(cells, 1.0));
+  const Vec3 cells = freeSpaceGridCells(box_W, resolution_m);
+  const double voxel_total = cells.prod();
+  if (voxel_total > kMaxVoxels) {
+    throw SceneError("free-space ground truth: box " + formatBox(box_W) + " at " +
+                     std::to_string(resolution_m) + " m exceeds 2^31 voxels");
   }
+  truth.dims = cells.cast<int>();
   const auto total = static_cast<std::size_t>(voxel_total);
   std::vector<std::uint8_t> state(total, kUnvisited);
 
@@ -320,29 +326,10 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
     throw SceneError(message.str());
   }
 
-  std::vector<std::uint32_t> queue;
-  queue.reserve(total / 4);
-  queue.push_back(static_cast<std::uint32_t>(start_cell));
-  state[start_cell] = kReached;
-  const std::size_t stride_y = static_cast<std::size_t>(truth.dims.x());
-  const std::size_t stride_z = stride_y * static_cast<std::size_t>(truth.dims.y());
-  const auto visit = [&](std::size_t cell) {
-    if (state[cell] != kUnvisited) return;
-    state[cell] = kReached;
-    queue.push_back(static_cast<std::uint32_t>(cell));
-  };
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::size_t cell = queue[head];
-    const std::size_t i = cell % stride_y;
-    const std::size_t j = (cell / stride_y) % static_cast<std::size_t>(truth.dims.y());
-    const std::size_t k = cell / stride_z;
-    if (i > 0) visit(cell - 1);
-    if (i + 1 < static_cast<std::size_t>(truth.dims.x())) visit(cell + 1);
-    if (j > 0) visit(cell - stride_y);
-    if (j + 1 < static_cast<std::size_t>(truth.dims.y())) visit(cell + stride_y);
-    if (k > 0) visit(cell - stride_z);
-    if (k + 1 < static_cast<std::size_t>(truth.dims.z())) visit(cell + stride_z);
-  }
+  const std::vector<std::size_t> reached = breadthFirst(
+      truth.dims, {start_cell}, [&](std::size_t cell) { return state[cell] != kStructure; },
+      kUnbounded);
+  for (std::size_t cell : reached) state[cell] = kReached;
 
   truth.free.assign(total, 0);
   std::size_t structure_count = 0;
@@ -350,7 +337,7 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
     if (state[cell] == kReached) truth.free[cell] = 1;
     if (state[cell] == kStructure) ++structure_count;
   }
-  const std::size_t reached_count = queue.size();
+  const std::size_t reached_count = reached.size();
   truth.free_count = reached_count;
   const double voxel_volume_m3 = resolution_m * resolution_m * resolution_m;
   const int r = static_cast<int>(std::floor((min_passage_m / resolution_m - 1.0) / 2.0 + 1e-9));

@@ -121,12 +121,11 @@ Aabb evaluationBox(const EvalOptions& options, const Scene& scene, bool builtin)
 // True when the free-space voxel holding p_W touches no triangle (the grid of
 // computeFreeSpace: anchored at box.min, voxels of kFreeSpaceResolution_m).
 bool voxelIsOpen(const TriangleMesh& mesh, const Aabb& box, const Vec3& p_W) {
+  const Vec3 cells = freeSpaceGridCells(box, kFreeSpaceResolution_m);
   Vec3 index;
   for (int axis = 0; axis < 3; ++axis) {
-    const double cells =
-        std::max(1.0, std::floor(box.size()[axis] / kFreeSpaceResolution_m + 1e-9));
-    index[axis] =
-        std::min(std::floor((p_W[axis] - box.min[axis]) / kFreeSpaceResolution_m), cells - 1.0);
+    index[axis] = std::min(std::floor((p_W[axis] - box.min[axis]) / kFreeSpaceResolution_m),
+                           cells[axis] - 1.0);
   }
   const Aabb voxel{box.min + index * kFreeSpaceResolution_m,
                    box.min + (index + Vec3::Ones()) * kFreeSpaceResolution_m};

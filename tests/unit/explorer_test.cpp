@@ -133,6 +133,21 @@ class ExplorerBehaviour : public testing::Test {
     return planner;
   }
 
+  /// A large unknown block at the far end (x 17-20 m), hidden from poses near
+  /// the start by a wall that leaves a way round at its end (y > 8.5 m).
+  void hideUnknownBlockBehindAWall() {
+    map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
+    map_.fill(Aabb{Vec3(15.5, 0, 0), Vec3(16.1, 8.5, 5)}, CellState::kOccupied);
+  }
+
+  /// plan() from the start until it gives a path, three calls at most (a
+  /// goal search that finds nothing answers kFailed and may be asked again).
+  PlanResult firstPath(Planner& planner) {
+    PlanResult plan;
+    for (int i = 0; i < 3 && plan.status != PlanStatus::kPath; ++i) plan = planner.plan(start_);
+    return plan;
+  }
+
   PluginHost host_;
   conformance::GridMap map_{0.3};
   std::unique_ptr<conformance::PredicateChecker> checker_;
@@ -174,12 +189,9 @@ TEST_F(ExplorerBehaviour, RelocatesToAFrontierOutOfTheTreesReach) {
   // from every pose near the start: a small tree sees nothing, the frontier
   // is reachable round the wall's end.
   map_.fill(kBox, CellState::kFree);
-  map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
-  map_.fill(Aabb{Vec3(15.5, 0, 0), Vec3(16.1, 8.5, 5)}, CellState::kOccupied);
+  hideUnknownBlockBehindAWall();
   auto planner = make("online_insp", 4);
-  Pose4 q = start_;
-  PlanResult plan;
-  for (int i = 0; i < 3 && plan.status != PlanStatus::kPath; ++i) plan = planner->plan(q);
+  const PlanResult plan = firstPath(*planner);
   ASSERT_EQ(plan.status, PlanStatus::kPath) << plan.message;
   const auto stats = planner->statistics();
   ASSERT_EQ(stats.count("relocations"), 1u) << plan.message;
@@ -193,8 +205,7 @@ TEST_F(ExplorerBehaviour, GlobalPhaseSkipsLeftoversForALargeFrontier) {
   // behind a wall far away lies a large unknown region.
   map_.fill(kBox, CellState::kFree);
   map_.fill(Aabb{Vec3(3.5, 4.5, 1.5), Vec3(5, 6, 3)}, CellState::kUnknown);
-  map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
-  map_.fill(Aabb{Vec3(15.5, 0, 0), Vec3(16.1, 8.5, 5)}, CellState::kOccupied);
+  hideUnknownBlockBehindAWall();
   const std::map<std::string, ParamValue> one_sector{
       {"sector_size_m", std::vector<double>{20, 10, 5}},
       {"goal_tree_nodes", 4LL},
@@ -216,11 +227,9 @@ TEST_F(ExplorerBehaviour, RelocationSkipsTheNearFrontierThatShowsTooLittle) {
   // large block behind a wall at the far end.
   map_.fill(kBox, CellState::kFree);
   map_.fill(Aabb{Vec3(0, 9.4, 0), Vec3(0.6, 10, 1)}, CellState::kUnknown);
-  map_.fill(Aabb{Vec3(17, 0, 0), Vec3(20, 10, 5)}, CellState::kUnknown);
-  map_.fill(Aabb{Vec3(15.5, 0, 0), Vec3(16.1, 8.5, 5)}, CellState::kOccupied);
+  hideUnknownBlockBehindAWall();
   auto planner = make("online_insp", 4);
-  PlanResult plan;
-  for (int i = 0; i < 3 && plan.status != PlanStatus::kPath; ++i) plan = planner->plan(start_);
+  const PlanResult plan = firstPath(*planner);
   ASSERT_EQ(plan.status, PlanStatus::kPath) << plan.message;
   // The message gives the goal's distance: the pocket is about 5 m away, the
   // block's frontier more than 10 m.

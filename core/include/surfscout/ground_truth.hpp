@@ -45,6 +45,10 @@ struct FreeSpaceGroundTruth {
   bool isFree(const Vec3& p_W) const;
 };
 
+/// Voxels per axis of computeFreeSpace's grid (whole voxels, at least one),
+/// as doubles so that a huge box can be rejected before any conversion.
+Vec3 freeSpaceGridCells(const Aabb& box_W, double resolution_m);
+
 /// Exact overlap test of a triangle and a closed box (separating axis theorem,
 /// Akenine-Möller 2001): touching counts as overlapping.
 bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box);
