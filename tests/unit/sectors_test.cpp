@@ -118,6 +118,14 @@ TEST_F(TwoSectors, OneOccupiedFineCellBlocksACoarseCellAndPathsGoAround) {
   EXPECT_NEAR(sectorDistances(g)[0][1], 5 * 2.4, 1e-9);
 }
 
+TEST_F(TwoSectors, OneOccupiedFineCellMarksItsSectorAsHoldingStructure) {
+  EXPECT_FALSE(graph().sectors[1].has_structure);
+  map_.setState(Vec3(10.05, 6.45, 2.25), CellState::kOccupied);
+  const SectorGraph g = graph();
+  EXPECT_FALSE(g.sectors[0].has_structure);
+  EXPECT_TRUE(g.sectors[1].has_structure);
+}
+
 TEST_F(TwoSectors, AWallMakesSectorsUnreachable) {
   for (int j = 0; j < 3; ++j) block(3, j);
   const auto d = sectorDistances(graph());

@@ -30,6 +30,8 @@ struct Sector {
   Aabb box_W;            // part of the explored box this sector covers
   Vec3 vertex_W;         // centre of its free space (buildSectorGraph), else box centre
   bool has_free = true;  // false when buildSectorGraph found no free coarse cell in it
+  /// buildSectorGraph: an occupied map cell lies in one of its coarse cells.
+  bool has_structure = false;
 };
 
 /// Tiles box_W with sectors of sector_size_m (SPEC: 10 x 10 x 5 m), from the
@@ -57,7 +59,7 @@ struct SectorGraph {
   std::vector<Vec3> vertices_W;
   /// neighbours[v]: the face-adjacent free cells of vertex v.
   std::vector<std::vector<int>> neighbours;
-  /// The input sectors with vertex_W and has_free filled in.
+  /// The input sectors with vertex_W, has_free and has_structure filled in.
   std::vector<Sector> sectors;
   /// Graph vertex of each sector, -1 when it has no free coarse cell.
   std::vector<int> sector_vertex;
