@@ -42,10 +42,6 @@ Aabb grown(const Aabb& a, double margin_m) {
   return Aabb{a.min - Vec3::Constant(margin_m), a.max + Vec3::Constant(margin_m)};
 }
 
-double distanceToBox(const Aabb& box, const Vec3& p_W) {
-  return (p_W - p_W.cwiseMax(box.min).cwiseMin(box.max)).norm();
-}
-
 std::string fmt1(double v) {
   std::ostringstream out;
   out.setf(std::ios::fixed);
@@ -120,11 +116,7 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
             "threshold)")
         .boolean("structure_first", true,
                  "Visit the unvisited sectors that hold mapped structure (an occupied cell) "
-                 "first, in the tour's order, then the rest (false = the paper's shortest tour)")
-        .real("sector_skip_distance_m", 3.0, 0.0, 1e6, "m",
-              "A sector where the goal search finds nothing is given up only when the robot is "
-              "this close to it; from further away the robot first flies towards it (a large "
-              "value gives up at once)");
+                 "first, in the tour's order, then the rest (false = the paper's shortest tour)");
   }
   if (with_surface) {
     specs
@@ -141,12 +133,6 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
                  "Goal candidates also include views of this many nearest low-confidence "
                  "clusters (0 = tree nodes only)")
         .integer("surface_goal_samples", 3, 1, 1000, "", "Views drawn per such cluster")
-        .integer("sector_surface_goals", 6, 0, 1000, "",
-                 "Before leaving a sector for the next one, up to this many goals (over the "
-                 "run) inspect its own low-confidence surface; with use_sectors only (0 = the "
-                 "paper's order: leave at once)")
-        .integer("sector_surface_min_points", 40, 1, 1000000, "",
-                 "... and such a goal must see this many low-confidence surface points")
         .real("local_region_m", 16.0, 1.0, 1000.0, "m",
               "Edge of the cube around the robot the surface analysis runs on")
         .real("min_incidence_deg", 60.0, 1.0, 90.0, "deg",
@@ -195,7 +181,6 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     o.sector_size_m = Vec3(size[0], size[1], size[2]);
     o.sector_graph.adjacency_resolution_m = p.getDouble("adjacency_resolution_m");
     o.global_min_gain_m3 = p.getDouble("global_min_gain_m3");
-    o.sector_skip_distance_m = p.getDouble("sector_skip_distance_m");
     o.structure_first = p.getBool("structure_first");
   }
   o.use_surface = with_surface && p.getBool("use_surface_part");
@@ -204,8 +189,6 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     o.surface_gain_m3_per_point = p.getDouble("surface_gain_m3_per_point");
     o.surface_goal_clusters = static_cast<int>(p.getInt("surface_goal_clusters"));
     o.surface_goal_samples = static_cast<int>(p.getInt("surface_goal_samples"));
-    o.sector_surface_goals = static_cast<int>(p.getInt("sector_surface_goals"));
-    o.sector_surface_min_points = static_cast<int>(p.getInt("sector_surface_min_points"));
     o.dual.min_incidence_deg = p.getDouble("min_incidence_deg");
     o.clustering.cluster_distance_m = p.getDouble("cluster_distance_m");
     o.clustering.cluster_angle_deg = p.getDouble("cluster_angle_deg");
@@ -293,7 +276,6 @@ void InspectionExplorer::setup(const PlannerContext& context) {
   if (options_.use_sectors) {
     sectors_ = makeSectors(context.box_W, options_.sector_size_m);
     visited_.assign(sectors_.size(), false);
-    sector_surface_goals_used_.assign(sectors_.size(), 0);
   }
   lifecycle_.markSetUp();
 }
@@ -416,9 +398,7 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
         }
       }
     }
-    goal_ = sectorSurfaceGoal(q_curr, current);
     for (const int next : order) {
-      if (goal_) break;
       if (!std::isfinite(distances[current][next])) {
         visited_[next] = true;  // no way there even through unknown space
         continue;
@@ -439,20 +419,6 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
         search.goal->reason = "sector " + std::to_string(next) + " via " + std::to_string(current);
         goal_ = std::move(search.goal);
         break;
-      }
-      // A search from afar says little about a sector: the tree rarely
-      // reaches a view into it, and giving it up left whole buildings of
-      // plant unseen when the 90 % rule ended the run.
-      const Aabb& next_box = sectors_[next].box_W;
-      if (distanceToBox(next_box, q_curr.p_W) > options_.sector_skip_distance_m) {
-        if (auto transit = transitGoal(q_curr, region, next_box)) {
-          transit->next_sector = next;
-          transit->reason =
-              "towards sector " + std::to_string(next) + " via " + std::to_string(current);
-          goal_ = std::move(transit);
-          ++counts_["sector_transits"];
-          break;
-        }
       }
       visited_[next] = true;  // nothing left to see there from here
       ++counts_["sectors_skipped"];
@@ -495,61 +461,10 @@ InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_cu
   return GoalOutcome::kRetry;
 }
 
-std::optional<InspectionExplorer::Goal> InspectionExplorer::transitGoal(const Pose4& q_curr,
-                                                                        const Aabb& region_W,
-                                                                        const Aabb& target_W) {
-  ScopedCpuTimer timer(cpu_s_, "goal");
-  const SampleTree tree =
-      sampler_->grow(SampleRequest{q_curr, region_W, options_.goal_tree_nodes,
-                                   options_.sampler_budget_s, UnknownPolicy::kBlocked});
-  if (tree.status == SampleStatus::kNoSample) return std::nullopt;
-  std::size_t best = 0;
-  double best_distance = distanceToBox(target_W, q_curr.p_W) - 1.0;
-  for (std::size_t i = 1; i < tree.nodes.size(); ++i) {
-    const double d = distanceToBox(target_W, tree.nodes[i].q.p_W);
-    if (d < best_distance) {
-      best = i;
-      best_distance = d;
-    }
-  }
-  if (best == 0) return std::nullopt;
-  Goal goal;
-  goal.q = tree.nodes[best].q;
-  goal.r_search_W = region_W;
-  for (std::size_t k = best; k != 0; k = static_cast<std::size_t>(tree.nodes[k].parent))
-    goal.branch.push_back(tree.nodes[k].q);
-  goal.branch.push_back(q_curr);
-  std::reverse(goal.branch.begin(), goal.branch.end());
-  return goal;
-}
-
-std::optional<InspectionExplorer::Goal> InspectionExplorer::sectorSurfaceGoal(const Pose4& q_curr,
-                                                                              int current) {
-  // The paper leaves a sector as soon as a goal further on sees unknown
-  // space; on powerplant that maps 90 % of the volume while a third of the
-  // visible surface has only been glimpsed at grazing angles, and the
-  // 90 % rule then ends the run before the order ever comes back.
-  if (!analyzer_ || current < 0) return std::nullopt;
-  int& used = sector_surface_goals_used_[static_cast<std::size_t>(current)];
-  if (used >= options_.sector_surface_goals) return std::nullopt;
-  const Aabb& sector = sectors_[static_cast<std::size_t>(current)].box_W;
-  GoalSearch search =
-      goalInRegion(q_curr, sector, std::nullopt, 0.0, options_.sector_surface_min_points);
-  if (!search.goal) return std::nullopt;  // stuck or nothing to inspect: the order decides
-  ++used;
-  ++counts_["sector_surface_goals"];
-  search.goal->r_search_W = sector;
-  search.goal->reason = "surface of sector " + std::to_string(current) + " (" +
-                        std::to_string(used) + "/" + std::to_string(options_.sector_surface_goals) +
-                        ")";
-  return std::move(search.goal);
-}
-
 InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(const Pose4& q_curr,
                                                                 const Aabb& gain_region_W,
                                                                 const std::optional<Vec3>& toward_W,
-                                                                double min_gain_m3,
-                                                                double min_surface_points) {
+                                                                double min_gain_m3) {
   ScopedCpuTimer timer(cpu_s_, "goal");
   std::vector<std::size_t> targets;  // goal_clusters_ inside the region
   for (std::size_t c = 0; c < goal_clusters_.size(); ++c) {
@@ -574,7 +489,6 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(const Pose4& q_c
       c.seen.push_back(t);
       surface_points += static_cast<double>(goal_clusters_[t].members.size());
     }
-    if (surface_points < min_surface_points) return;
     const double gain = context_.map->visibleUnknownVolume(q, context_.sensor, gain_region_W) +
                         options_.surface_gain_m3_per_point * surface_points;
     if (gain < min_gain_m3) return;

@@ -40,10 +40,7 @@ struct ExplorerOptions {
   double min_gain_m3 = 0.5;
   double global_min_gain_m3 = 5.0;  // goals after the sector order is exhausted
   double surface_gain_m3_per_point = 0.5;
-  bool structure_first = true;          // sectors with mapped structure lead the order
-  double sector_skip_distance_m = 3.0;  // give up a sector only from this close
-  int sector_surface_goals = 6;         // surface goals inside a sector before moving on
-  int sector_surface_min_points = 40;
+  bool structure_first = true;  // sectors with mapped structure lead the order
   int surface_goal_clusters = 20;
   int surface_goal_samples = 3;
   int front_threshold = 100;  // θ_front
@@ -110,17 +107,8 @@ class InspectionExplorer final : public Planner {
     bool stuck = false;        // the tree could not grow from q_curr at all
     std::string message;
   };
-  /// The best candidate seeing at least min_gain_m3 (unknown volume plus the
-  /// surface gain) and at least min_surface_points low-confidence points.
   GoalSearch goalInRegion(const Pose4& q_curr, const Aabb& gain_region_W,
-                          const std::optional<Vec3>& toward_W, double min_gain_m3,
-                          double min_surface_points = 0);
-  /// The node of a tree grown in region_W from q_curr nearest target_W (a
-  /// sector), when it is at least 1 m nearer than q_curr.
-  std::optional<Goal> transitGoal(const Pose4& q_curr, const Aabb& region_W, const Aabb& target_W);
-  /// A goal inside the current sector that inspects its low-confidence
-  /// surface, while the sector's budget of such goals lasts.
-  std::optional<Goal> sectorSurfaceGoal(const Pose4& q_curr, int current);
+                          const std::optional<Vec3>& toward_W, double min_gain_m3);
   /// The best reachable frontier view seeing at least min_gain_m3, if any.
   std::optional<Goal> relocationGoal(const Pose4& q_curr, double min_gain_m3);
   Aabb inspectionRegion(const Pose4& q_curr, const Pose4& q_goal) const;
@@ -160,7 +148,6 @@ class InspectionExplorer final : public Planner {
 
   std::vector<Sector> sectors_;
   std::vector<bool> visited_;
-  std::vector<int> sector_surface_goals_used_;  // per sector, over the whole run
   std::optional<Goal> goal_;
   std::vector<Pose4> path_;  // waypoints still to fly towards goal_
   std::optional<Pose4> last_sent_;

@@ -9,7 +9,6 @@
 #include "surfscout/conformance/sensor_model_double.hpp"
 #include "surfscout/experiment.hpp"
 #include "surfscout/interfaces/planner.hpp"
-#include "surfscout/interfaces/surface_model.hpp"
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/random.hpp"
 #include "surfscout/timing.hpp"
@@ -88,28 +87,6 @@ TEST_F(ExplorerConfig, OutOfRangeAndCrossParameterErrorsNameTheKey) {
   }
 }
 
-/// A surface model that holds a fixed point set: what a TSDF gives of a
-/// structure seen once, at a distance.
-class FixedSurface final : public SurfaceModel {
- public:
-  explicit FixedSurface(std::vector<SurfacePoint> points) : points_(std::move(points)) {}
-  void setup(const Aabb&) override {}
-  double resolution() const override { return 0.03125; }
-  void integrate(const DepthImage&) override {}
-  std::vector<SurfacePoint> extract(const Aabb& region_W) const override {
-    std::vector<SurfacePoint> inside;
-    for (const SurfacePoint& p : points_) {
-      if (region_W.contains(p.p_W)) inside.push_back(p);
-    }
-    return inside;
-  }
-  void save(const std::filesystem::path&) const override {}
-  void reset() override {}
-
- private:
-  std::vector<SurfacePoint> points_;
-};
-
 /// Two sectors side by side (x 0-10 and 10-20 m) on a GridMap; the robot is a
 /// 0.35 m sphere that must lie in known-free cells.
 class ExplorerBehaviour : public testing::Test {
@@ -151,7 +128,6 @@ class ExplorerBehaviour : public testing::Test {
     context.checker = checker_.get();
     context.sensor = conformance::forwardDepthCamera();
     context.box_W = kBox;
-    context.surface = surface_.get();
     context.rng = Rng(3);
     planner->setup(context);
     return planner;
@@ -175,7 +151,6 @@ class ExplorerBehaviour : public testing::Test {
   PluginHost host_;
   conformance::GridMap map_{0.3};
   std::unique_ptr<conformance::PredicateChecker> checker_;
-  std::unique_ptr<SurfaceModel> surface_;  // none unless a test sets one
   const Pose4 start_{Vec3(2.25, 5.25, 2.25), 0.0};
 };
 
@@ -264,52 +239,23 @@ TEST_F(ExplorerBehaviour, RelocationSkipsTheNearFrontierThatShowsTooLittle) {
   EXPECT_GT(std::stod(plan.message.substr(at + prefix.size())), 10.0) << plan.message;
 }
 
-TEST_F(ExplorerBehaviour, InspectsTheSectorsOwnSurfaceBeforeMovingOn) {
-  // Sector 0 is known; a slab stands in it, south of the start, its north
-  // face seen only faintly (confidence 0.1). Sector 1 is unknown.
-  map_.fill(Aabb{Vec3(0, 0, 0), Vec3(10, 10, 5)}, CellState::kFree);
-  map_.fill(Aabb{Vec3(3, 1.2, 0), Vec3(8, 1.5, 4)}, CellState::kOccupied);
-  std::vector<SurfacePoint> face;
-  for (double x = 3.05; x < 8; x += 0.05) {
-    for (double z = 0.05; z < 4; z += 0.05)
-      face.push_back(SurfacePoint{Vec3(x, 1.5, z), Vec3(0, 1, 0), 0.1});
-  }
-  surface_ = std::make_unique<FixedSurface>(face);
-
-  const PlanResult inspect = firstPath(*make("sbe"));
-  ASSERT_EQ(inspect.status, PlanStatus::kPath) << inspect.message;
-  EXPECT_THAT(inspect.message, HasSubstr("surface of sector 0 (1/6)"));
-
-  const PlanResult paper = firstPath(*make("sbe", {{"sector_surface_goals", 0LL}}));
-  ASSERT_EQ(paper.status, PlanStatus::kPath) << paper.message;
-  EXPECT_THAT(paper.message, HasSubstr("sector 1 via 0"));
-}
-
-TEST_F(ExplorerBehaviour, FliesTowardsADistantSectorBeforeGivingItUp) {
-  // Four 5 m sectors in a row, all known free but for the hidden block in the
-  // last. From the start nothing is left to see in sectors 1 and 2; sector 1
-  // is near enough to give up from there, sector 2 is not.
-  map_.fill(kBox, CellState::kFree);
-  hideUnknownBlockBehindAWall();
-  std::map<std::string, ParamValue> sectors{{"sector_size_m", std::vector<double>{5, 10, 5}},
-                                            {"structure_first", false}};
-  const PlanResult transit = firstPath(*make("sbe", sectors));
-  ASSERT_EQ(transit.status, PlanStatus::kPath) << transit.message;
-  EXPECT_THAT(transit.message, HasSubstr("towards sector 2 via 0"));
-
-  sectors["sector_skip_distance_m"] = 100.0;  // give up from anywhere
-  const PlanResult skip = firstPath(*make("sbe", sectors));
-  EXPECT_THAT(skip.message, testing::Not(HasSubstr("towards sector")));
-}
-
 TEST_F(ExplorerBehaviour, SectorsHoldingStructureLeadTheOrder) {
-  // The same row of four sectors: only the last holds structure (the wall).
+  // Four 5 m sectors in a row, all known free but for the hidden block behind
+  // the wall in the last: only that one holds structure. The shortest tour
+  // tries sectors 1 and 2 first and gives them up (nothing to see there).
   map_.fill(kBox, CellState::kFree);
   hideUnknownBlockBehindAWall();
-  const PlanResult plan =
-      firstPath(*make("sbe", {{"sector_size_m", std::vector<double>{5, 10, 5}}}));
+  std::map<std::string, ParamValue> sectors{{"sector_size_m", std::vector<double>{5, 10, 5}}};
+  auto structure_first = make("sbe", sectors);
+  const PlanResult plan = firstPath(*structure_first);
   ASSERT_EQ(plan.status, PlanStatus::kPath) << plan.message;
   EXPECT_THAT(plan.message, HasSubstr("sector 3 via 0"));
+  EXPECT_EQ(structure_first->statistics().count("sectors_skipped"), 0u);
+
+  sectors["structure_first"] = false;
+  auto paper = make("sbe", sectors);
+  firstPath(*paper);
+  EXPECT_EQ(paper->statistics().at("sectors_skipped"), 2);
 }
 
 }  // namespace
