@@ -156,8 +156,13 @@ SectorGraph buildSectorGraph(const VolumetricMap& map, const std::vector<Sector>
     layer.min.z() = bounds.min.z() + z * graph.cell_size_m;
     layer.max.z() = std::min(bounds.max.z(), layer.min.z() + graph.cell_size_m);
     for (const MapCell& cell : map.cells(layer)) {
-      if (cell.state == CellState::kOccupied)
-        blocked[grid.flat(grid.indexOf(cell.center_W))] = true;
+      if (cell.state != CellState::kOccupied) continue;
+      blocked[grid.flat(grid.indexOf(cell.center_W))] = true;
+      // By the fine cell, not its coarse cell: a coarse cell can straddle two
+      // layers of sectors, and structure just below a layer's floor would
+      // count in the empty layer above it.
+      const int s = findSector(sectors, bounds.max, cell.center_W);
+      if (s >= 0) graph.sectors[s].has_structure = true;
     }
   }
 
@@ -196,8 +201,6 @@ SectorGraph buildSectorGraph(const VolumetricMap& map, const std::vector<Sector>
     Vec3 mean = Vec3::Zero();
     int free_cells = 0;
     Sector& sector = graph.sectors[s];
-    sector.has_structure = std::any_of(members[s].begin(), members[s].end(),
-                                       [&](int f) { return static_cast<bool>(blocked[f]); });
     for (int f : members[s]) {
       if (vertex_of[f] < 0) continue;
       mean += graph.vertices_W[vertex_of[f]];

@@ -116,7 +116,11 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
             "threshold)")
         .boolean("structure_first", true,
                  "Visit the unvisited sectors that hold mapped structure (an occupied cell) "
-                 "first, in the tour's order, then the rest (false = the paper's shortest tour)");
+                 "first, in the tour's order, then the rest (false = the paper's shortest tour)")
+        .boolean("visit_passed_sectors", false,
+                 "Every sector the robot has been in at a waypoint counts as visited (the paper's "
+                 "'already passed sectors'); false = only the sector holding it when a goal is "
+                 "chosen");
   }
   if (with_surface) {
     specs
@@ -182,6 +186,7 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     o.sector_graph.adjacency_resolution_m = p.getDouble("adjacency_resolution_m");
     o.global_min_gain_m3 = p.getDouble("global_min_gain_m3");
     o.structure_first = p.getBool("structure_first");
+    o.visit_passed_sectors = p.getBool("visit_passed_sectors");
   }
   o.use_surface = with_surface && p.getBool("use_surface_part");
   if (with_surface) {
@@ -311,6 +316,10 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
     ++counts_["aborted_paths"];
   }
   last_sent_.reset();
+  if (options_.visit_passed_sectors) {
+    const int passed = sectorContaining(sectors_, q_curr.p_W);
+    if (passed >= 0) visited_[passed] = true;
+  }
   if (goal_ && path_.empty() && reached(q_curr, goal_->q)) {
     inspected_W_.insert(inspected_W_.end(), goal_->surface_targets_W.begin(),
                         goal_->surface_targets_W.end());

@@ -258,5 +258,22 @@ TEST_F(ExplorerBehaviour, SectorsHoldingStructureLeadTheOrder) {
   EXPECT_EQ(paper->statistics().at("sectors_skipped"), 2);
 }
 
+TEST_F(ExplorerBehaviour, PassedSectorsCountAsVisitedWhenAsked) {
+  // Four 5 m sectors in a row; the second plan() finds the robot in sector 2
+  // (as after a path through it), which only visit_passed_sectors records.
+  map_.fill(kBox, CellState::kFree);
+  hideUnknownBlockBehindAWall();
+  std::map<std::string, ParamValue> sectors{{"sector_size_m", std::vector<double>{5, 10, 5}}};
+  const Pose4 in_sector_2{Vec3(12.25, 5.25, 2.25), 0.0};
+  for (const bool passed : {false, true}) {
+    sectors["visit_passed_sectors"] = passed;
+    auto planner = make("sbe", sectors);
+    ASSERT_EQ(firstPath(*planner).status, PlanStatus::kPath);
+    EXPECT_EQ(planner->statistics().at("sectors_visited"), 1);
+    planner->plan(in_sector_2);
+    EXPECT_EQ(planner->statistics().at("sectors_visited"), passed ? 2 : 1) << passed;
+  }
+}
+
 }  // namespace
 }  // namespace surfscout

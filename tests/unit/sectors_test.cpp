@@ -169,6 +169,19 @@ TEST(SectorGraph, ASectorHoldingNoCellCentreTakesTheCellOfItsCentre) {
   EXPECT_EQ(sectorDistances(g)[2][3], 0.0);
 }
 
+TEST(SectorGraph, StructureBelongsToTheSectorHoldingTheFineCellNotItsCoarseCell) {
+  // 2 m sectors over 2.4 m cells: the coarse cell [2.4, 4.8) has its centre
+  // in sector 1 ([2, 4)) and reaches into sector 2 ([4, 6)).
+  GridMap map(0.3);
+  const Aabb box{Vec3(0, 0, 0), Vec3(9, 2.4, 2.4)};
+  map.setup(box);
+  map.setState(Vec3(4.35, 1.05, 1.05), CellState::kOccupied);
+  const SectorGraph g = buildSectorGraph(map, makeSectors(box, Vec3(2, 2.4, 2.4)), {});
+  EXPECT_FALSE(g.sectors[1].has_structure);
+  EXPECT_TRUE(g.sectors[2].has_structure);
+  for (const int s : {0, 3, 4}) EXPECT_FALSE(g.sectors[s].has_structure) << "sector " << s;
+}
+
 class SectorOrder : public testing::Test {
  protected:
   void SetUp() override {

@@ -30,7 +30,7 @@ struct Sector {
   Aabb box_W;            // part of the explored box this sector covers
   Vec3 vertex_W;         // centre of its free space (buildSectorGraph), else box centre
   bool has_free = true;  // false when buildSectorGraph found no free coarse cell in it
-  /// buildSectorGraph: an occupied map cell lies in one of its coarse cells.
+  /// buildSectorGraph: the centre of an occupied map cell lies in its box.
   bool has_structure = false;
 };
 
