@@ -200,12 +200,12 @@ SectorGraph buildSectorGraph(const VolumetricMap& map, const std::vector<Sector>
       members[s].push_back(grid.flat(grid.indexOf(sectors[s].box_W.center())));
     Vec3 mean = Vec3::Zero();
     int free_cells = 0;
-    Sector& sector = graph.sectors[s];
     for (int f : members[s]) {
       if (vertex_of[f] < 0) continue;
       mean += graph.vertices_W[vertex_of[f]];
       ++free_cells;
     }
+    Sector& sector = graph.sectors[s];
     sector.has_free = free_cells > 0;
     sector.vertex_W = sector.box_W.center();
     if (!sector.has_free) continue;
