@@ -326,6 +326,12 @@ std::optional<double> yawCentering(const Vec3& p_W, const Vec3& target_W,
 
 // ------------------------------------------------------- 1. greedy clusters
 
+bool inKnownFreeSpace(const SurfacePoint& point, const VolumetricMap& map) {
+  const double behind_m = 0.5 * map.resolution();
+  return map.state(point.p_W) == CellState::kFree &&
+         map.state(point.p_W - behind_m * point.normal_W) == CellState::kFree;
+}
+
 std::vector<SurfaceCluster> clusterSurfacePoints(const std::vector<SurfacePoint>& points,
                                                  const ClusteringOptions& options, Rng& rng) {
   require(options.cluster_distance_m > 0 && std::isfinite(options.cluster_distance_m),

@@ -133,6 +133,10 @@ ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
         .real("surface_gain_m3_per_point", 0.5, 0.0, 1e6, "m^3",
               "Goal gain of each visible low-confidence surface point, counted as unknown "
               "volume (0 = unknown volume only, the paper's Eq. 1)")
+        .boolean("drop_free_tentative_points", true,
+                 "Drop a tentative surface point from P_surf when the map knows both it and the "
+                 "point half a cell behind it (against its normal) to be free: no surface can be "
+                 "there, Poisson bulged into free space (false = the paper's P_surf)")
         .integer("surface_goal_clusters", 20, 0, 100000, "",
                  "Goal candidates also include views of this many nearest low-confidence "
                  "clusters (0 = tree nodes only)")
@@ -192,6 +196,7 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
   if (with_surface) {
     o.local_region_m = p.getDouble("local_region_m");
     o.surface_gain_m3_per_point = p.getDouble("surface_gain_m3_per_point");
+    o.drop_free_tentative_points = p.getBool("drop_free_tentative_points");
     o.surface_goal_clusters = static_cast<int>(p.getInt("surface_goal_clusters"));
     o.surface_goal_samples = static_cast<int>(p.getInt("surface_goal_samples"));
     o.dual.min_incidence_deg = p.getDouble("min_incidence_deg");
@@ -767,7 +772,12 @@ std::vector<SurfacePoint> InspectionExplorer::analyzeLowConfidence(const Aabb& r
   const SurfaceRegion near = surfaceRegion(region_W);
   std::vector<SurfacePoint> points;
   for (const SurfacePoint& p : analysis.low_confidence) {
-    if (near.contains(p.p_W)) points.push_back(p);
+    if (!near.contains(p.p_W)) continue;
+    if (options_.drop_free_tentative_points && inKnownFreeSpace(p, *context_.map)) {
+      ++counts_["free_tentative_points_dropped"];
+      continue;
+    }
+    points.push_back(p);
   }
   return points;
 }

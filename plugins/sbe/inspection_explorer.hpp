@@ -40,8 +40,9 @@ struct ExplorerOptions {
   double min_gain_m3 = 0.5;
   double global_min_gain_m3 = 5.0;  // goals after the sector order is exhausted
   double surface_gain_m3_per_point = 0.5;
-  bool structure_first = true;        // sectors with mapped structure lead the order
-  bool visit_passed_sectors = false;  // visited = held the robot at any waypoint
+  bool structure_first = true;             // sectors with mapped structure lead the order
+  bool visit_passed_sectors = false;       // visited = held the robot at any waypoint
+  bool drop_free_tentative_points = true;  // P_surf keeps no point the map knows is free
   int surface_goal_clusters = 20;
   int surface_goal_samples = 3;
   int front_threshold = 100;  // θ_front

@@ -183,6 +183,21 @@ TEST_F(Room, LineOfSightIsBlockedOnlyByOccupiedCells) {
   EXPECT_FALSE(lineOfSightFree(map_, from, to));
 }
 
+TEST_F(Room, TentativePointsInKnownFreeSpaceAreTheOnesOffTheStructure) {
+  buildWall(false);  // its west face at x = 5.7, on a cell boundary
+  const Vec3 west = -Vec3::UnitX();
+  // On the face, in the free cell beside it: the wall is half a cell behind.
+  EXPECT_FALSE(inKnownFreeSpace({Vec3(5.69, 3.05, 1.05), west, 0.0}, map_));
+  EXPECT_FALSE(inKnownFreeSpace({Vec3(5.75, 3.05, 1.05), west, 0.0}, map_));
+  // A bulge 0.4 m out in the free room, facing either way.
+  EXPECT_TRUE(inKnownFreeSpace({Vec3(5.3, 3.05, 1.05), west, 0.0}, map_));
+  EXPECT_TRUE(inKnownFreeSpace({Vec3(5.3, 3.05, 1.05), -west, 0.0}, map_));
+  // A hole filled in unknown space may be a surface never seen yet.
+  map_.fill(Aabb{Vec3(2.1, 2.1, 0.3), Vec3(3.0, 3.0, 1.2)}, CellState::kUnknown);
+  EXPECT_FALSE(inKnownFreeSpace({Vec3(2.55, 2.55, 0.75), west, 0.0}, map_));
+  EXPECT_FALSE(inKnownFreeSpace({Vec3(3.05, 2.55, 0.75), -west, 0.0}, map_));  // unknown behind
+}
+
 // ------------------------------------------------------- 1. greedy clusters
 
 std::vector<SurfacePoint> patch(const Vec3& center_W, const Vec3& normal_W, double spacing_m) {

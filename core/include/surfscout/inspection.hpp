@@ -92,6 +92,13 @@ struct SurfaceCluster {
 std::vector<SurfaceCluster> clusterSurfacePoints(const std::vector<SurfacePoint>& points,
                                                  const ClusteringOptions& options, Rng& rng);
 
+/// Whether an oriented tentative surface point lies where the map knows there
+/// is no surface: its own cell and the point half a cell behind it (against
+/// the normal) are both free. A point on a real surface that sits on the
+/// boundary of a free cell still has its occupied cell half a cell behind it;
+/// a bulge of a hole-filling reconstruction into observed free space does not.
+bool inKnownFreeSpace(const SurfacePoint& point, const VolumetricMap& map);
+
 // ---------------------------------------------------------- 2. dual sampling
 
 struct DualSamplingOptions {
