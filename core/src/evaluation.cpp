@@ -382,6 +382,7 @@ constexpr double kRayOffset_m = 1e-3;
 // A depth camera returns nothing useful at grazing incidence.
 const double kMaxIncidenceCos = std::cos(80.0 * std::numbers::pi / 180.0);
 constexpr int kAzimuths = 16;
+constexpr int kElevations = 5;
 
 // Flags the reachable free voxels whose 26 neighbours inside the grid are
 // reachable free too.
@@ -415,10 +416,11 @@ std::vector<std::uint8_t> clearVoxels(const FreeSpaceGroundTruth& free_space) {
   return clear;
 }
 
-std::vector<Vec3> viewDirections(double max_elevation_rad) {
+std::vector<Vec3> viewDirections(const ViewElevations& elevations) {
   std::vector<Vec3> directions;
-  for (const double elevation : {0.0, 0.5 * max_elevation_rad, -0.5 * max_elevation_rad,
-                                 max_elevation_rad, -max_elevation_rad}) {
+  for (int e = 0; e < kElevations; ++e) {
+    const double elevation =
+        elevations.min_rad + (elevations.max_rad - elevations.min_rad) * e / (kElevations - 1);
     for (int a = 0; a < kAzimuths; ++a) {
       const double azimuth = 2.0 * std::numbers::pi * a / kAzimuths;
       directions.emplace_back(std::cos(elevation) * std::cos(azimuth),
@@ -431,11 +433,11 @@ std::vector<Vec3> viewDirections(double max_elevation_rad) {
 class VisibilityTest {
  public:
   VisibilityTest(const TriangleMesh& mesh_W, const FreeSpaceGroundTruth& free_space,
-                 double max_range_m, double min_range_m, double max_elevation_rad)
+                 double max_range_m, double min_range_m, const ViewElevations& elevations)
       : free_space_(free_space),
         clear_(clearVoxels(free_space)),
         bvh_(mesh_W),
-        directions_(viewDirections(max_elevation_rad)),
+        directions_(viewDirections(elevations)),
         max_range_m_(max_range_m),
         min_range_m_(min_range_m) {}
 
@@ -668,22 +670,41 @@ SurfaceGroundTruth sampleSurface(const TriangleMesh& mesh_W, const Aabb& box_W, 
   return truth;
 }
 
+ViewElevations viewElevations(const SensorModel& sensor) {
+  const double half_fov_rad = 0.5 * sensor.fov_vertical_rad;
+  if (!(half_fov_rad > 0) || !(half_fov_rad < 0.5 * std::numbers::pi)) {
+    throw std::invalid_argument("viewElevations: fov_vertical_rad = " +
+                                formatNumber(sensor.fov_vertical_rad) + " must be in (0, pi)");
+  }
+  // With level image rows the centre column lies in a vertical plane, so its
+  // rays span the optical axis's elevation plus or minus half the field of
+  // view; the directions back from the surface are those reversed.
+  const Vec3 axis_B = sensor.T_B_C.linear().col(2).normalized();
+  const double axis_rad = std::asin(std::clamp(axis_B.z(), -1.0, 1.0));
+  constexpr double kVertical_rad = 0.5 * std::numbers::pi;
+  return {std::max(-kVertical_rad, -axis_rad - half_fov_rad),
+          std::min(kVertical_rad, -axis_rad + half_fov_rad)};
+}
+
 void computeObservability(SurfaceGroundTruth& ground_truth, const TriangleMesh& mesh_W,
                           const FreeSpaceGroundTruth& free_space, double max_range_m,
-                          double min_range_m, double max_elevation_rad) {
+                          double min_range_m, ViewElevations elevations) {
   if (!(min_range_m >= 0) || !(max_range_m > min_range_m) || !std::isfinite(max_range_m)) {
     throw std::invalid_argument("computeObservability: ranges [" + formatNumber(min_range_m) +
                                 ", " + formatNumber(max_range_m) +
                                 "] m must satisfy 0 <= min < max < inf");
   }
-  if (!(max_elevation_rad > 0) || max_elevation_rad > 0.5 * std::numbers::pi) {
-    throw std::invalid_argument("computeObservability: max_elevation_rad = " +
-                                formatNumber(max_elevation_rad) + " must be in (0, pi/2]");
+  if (!(elevations.min_rad >= -0.5 * std::numbers::pi) ||
+      !(elevations.max_rad <= 0.5 * std::numbers::pi) ||
+      !(elevations.min_rad < elevations.max_rad)) {
+    throw std::invalid_argument(
+        "computeObservability: elevations [" + formatNumber(elevations.min_rad) + ", " +
+        formatNumber(elevations.max_rad) + "] rad must satisfy -pi/2 <= min < max <= pi/2");
   }
   if (free_space.free.empty() || !(free_space.resolution_m > 0)) {
     throw std::invalid_argument("computeObservability: the free-space ground truth is empty");
   }
-  const VisibilityTest test(mesh_W, free_space, max_range_m, min_range_m, max_elevation_rad);
+  const VisibilityTest test(mesh_W, free_space, max_range_m, min_range_m, elevations);
   ground_truth.observable.assign(ground_truth.points_W.size(), 0);
   double observable_area = 0;
   for (const SurfacePatch& patch : ground_truth.patches) {

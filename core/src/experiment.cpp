@@ -181,6 +181,9 @@ class Mission {
     map_->setup(scene_.box_W);
     sensor_ = registry_.create<Sensor>(root.getPlugin("sensor"));
     sensor_->setup(scene_, rng.derive("sensor"));
+    // The sensor plugin knows its optics; where it sits on the robot is the URDF's.
+    sensor_model_ = sensor_->model();
+    sensor_model_.T_B_C = robot_.T_B_C;
     surface_ = registry_.create<SurfaceModel>(root.getPlugin("surface"));
     surface_->setup(scene_.box_W);
     checker_ = registry_.create<CollisionChecker>(root.getPlugin("collision"));
@@ -200,9 +203,8 @@ class Mission {
       ScopedCpuTimer timer(cpu_s_, "ground_truth");
       surface_gt_ = sampleSurface(scene_.mesh_W, scene_.box_W,
                                   root.getSection("run").getDouble("ground_truth_spacing_m"));
-      const SensorModel sensor = sensor_->model();
-      computeObservability(surface_gt_, scene_.mesh_W, free_gt_, sensor.max_range_m,
-                           sensor.min_range_m, 0.5 * sensor.fov_vertical_rad);
+      computeObservability(surface_gt_, scene_.mesh_W, free_gt_, sensor_model_.max_range_m,
+                           sensor_model_.min_range_m, viewElevations(sensor_model_));
     }
     logger_->info("ground truth surface: {:.1f} m^2 in the box, {} points, {:.1f} % observable",
                   surface_gt_.area_m2, surface_gt_.points_W.size(),
@@ -216,8 +218,7 @@ class Mission {
     context.map = map_.get();
     context.checker = checker_.get();
     context.surface = surface_.get();
-    context.sensor = sensor_->model();
-    context.sensor.T_B_C = robot_.T_B_C;
+    context.sensor = sensor_model_;
     context.robot = robot_;
     context.box_W = scene_.box_W;
     context.rng = rng.derive("planner");
@@ -581,6 +582,7 @@ class Mission {
   std::unique_ptr<CollisionAudit> audit_;
   std::unique_ptr<VolumetricMap> map_;
   std::unique_ptr<Sensor> sensor_;
+  SensorModel sensor_model_;  // the plugin's model, mounted where the URDF puts the camera
   std::unique_ptr<CollisionChecker> checker_;
   std::unique_ptr<Planner> planner_;
   std::unique_ptr<SurfaceModel> surface_;

@@ -337,11 +337,11 @@ TEST(Coverage, IsInsensitiveToTheSpacingBelowTwoCentimetres) {
 const Aabb kRoom{Vec3::Zero(), Vec3(4, 4, 3)};
 
 SurfaceGroundTruth observed(const TriangleMesh& mesh, const Aabb& box, double resolution_m,
-                            double max_elevation_rad = kDefaultMaxElevation_rad) {
+                            ViewElevations elevations = kLevelCameraElevations) {
   SurfaceGroundTruth truth = sampleSurface(mesh, box, 0.02);
   const FreeSpaceGroundTruth free_space =
       computeFreeSpace(mesh, box, box.max - Vec3::Constant(0.3), resolution_m);
-  computeObservability(truth, mesh, free_space, 8.0, 0.3, max_elevation_rad);
+  computeObservability(truth, mesh, free_space, 8.0, 0.3, elevations);
   return truth;
 }
 
@@ -417,8 +417,8 @@ TEST(Observability, TheElevationLimitHidesTheFloorOfANarrowWell) {
   addCube(mesh, Vec3(1.4, 1.6, 0), Vec3(1.6, 2.4, 3));
   addCube(mesh, Vec3(2.4, 1.6, 0), Vec3(2.6, 2.4, 3));
   const Aabb box{Vec3::Zero(), Vec3(4, 4, 6)};
-  const auto floor_centre_visible = [&](double max_elevation_rad) {
-    const SurfaceGroundTruth truth = observed(mesh, box, 0.3, max_elevation_rad);
+  const auto floor_centre_visible = [&](ViewElevations elevations) {
+    const SurfaceGroundTruth truth = observed(mesh, box, 0.3, elevations);
     for (const SurfacePatch& patch : truth.patches) {
       if (patch.center_W.z() < 1e-4f &&
           (patch.center_W - Eigen::Vector3f(2, 2, 0)).norm() < 0.15f) {
@@ -428,8 +428,64 @@ TEST(Observability, TheElevationLimitHidesTheFloorOfANarrowWell) {
     ADD_FAILURE() << "no patch at the floor's centre";
     return false;
   };
-  EXPECT_FALSE(floor_centre_visible(kDefaultMaxElevation_rad));
-  EXPECT_TRUE(floor_centre_visible(0.5 * std::numbers::pi));
+  EXPECT_FALSE(floor_centre_visible(kLevelCameraElevations));
+  EXPECT_TRUE(floor_centre_visible({-0.5 * std::numbers::pi, 0.5 * std::numbers::pi}));
+}
+
+// A camera with its optical axis `pitch_down_rad` below the body's x axis,
+// image rows level (x right, y down, z forward).
+SensorModel cameraPitchedDown(double pitch_down_rad,
+                              double fov_vertical_rad = std::numbers::pi / 3) {
+  SensorModel sensor;
+  sensor.fov_horizontal_rad = std::numbers::pi / 2;
+  sensor.fov_vertical_rad = fov_vertical_rad;
+  sensor.min_range_m = 0.3;
+  sensor.max_range_m = 8;
+  const Vec3 z_B(std::cos(pitch_down_rad), 0, -std::sin(pitch_down_rad));
+  const Vec3 x_B(0, -1, 0);
+  sensor.T_B_C.linear() << x_B, z_B.cross(x_B), z_B;
+  return sensor;
+}
+
+TEST(ViewElevations, FollowTheCameraTiltAndStopAtTheVertical) {
+  constexpr double kPi = std::numbers::pi;
+  const ViewElevations level = viewElevations(cameraPitchedDown(0));
+  EXPECT_NEAR(level.min_rad, kLevelCameraElevations.min_rad, 1e-12);
+  EXPECT_NEAR(level.max_rad, kLevelCameraElevations.max_rad, 1e-12);
+  // A camera tilted down sees the ground steeper: the directions back up to
+  // it rise by the tilt.
+  const ViewElevations rotors = viewElevations(cameraPitchedDown(0.1));
+  EXPECT_NEAR(rotors.min_rad, 0.1 - kPi / 6, 1e-12);
+  EXPECT_NEAR(rotors.max_rad, 0.1 + kPi / 6, 1e-12);
+  const ViewElevations nadir = viewElevations(cameraPitchedDown(kPi / 2));
+  EXPECT_NEAR(nadir.min_rad, kPi / 3, 1e-12);
+  EXPECT_NEAR(nadir.max_rad, kPi / 2, 1e-12);
+  EXPECT_THROW(viewElevations(cameraPitchedDown(0, 0)), std::invalid_argument);
+  EXPECT_THROW(viewElevations(cameraPitchedDown(0, kPi)), std::invalid_argument);
+}
+
+// A table top in mid-air: a level camera sees its underside from below, one
+// pitched 45 degrees down never looks up and cannot. Both see the top.
+TEST(Observability, ACameraPitchedDownCannotSeeTheUndersideOfATable) {
+  TriangleMesh mesh;
+  addCube(mesh, Vec3(1, 1, 1.5), Vec3(3, 3, 1.7));
+  for (const double pitch_down_rad : {0.0, std::numbers::pi / 4}) {
+    const SurfaceGroundTruth truth =
+        observed(mesh, kRoom, 0.1, viewElevations(cameraPitchedDown(pitch_down_rad)));
+    std::size_t undersides = 0;
+    std::size_t tops = 0;
+    for (const SurfacePatch& patch : truth.patches) {
+      if (std::abs(patch.center_W.z() - 1.5f) < 1e-4f) {
+        ++undersides;
+        ASSERT_EQ(isObservable(truth, patch), pitch_down_rad == 0.0) << patch.center_W.transpose();
+      } else if (std::abs(patch.center_W.z() - 1.7f) < 1e-4f) {
+        ++tops;
+        ASSERT_TRUE(isObservable(truth, patch)) << patch.center_W.transpose();
+      }
+    }
+    EXPECT_GT(undersides, 10u);
+    EXPECT_GT(tops, 10u);
+  }
 }
 
 TEST(Observability, RejectsBadArguments) {
@@ -439,7 +495,10 @@ TEST(Observability, RejectsBadArguments) {
   const FreeSpaceGroundTruth free_space = computeFreeSpace(mesh, kRoom, Vec3(0.5, 0.5, 2), 0.3);
   EXPECT_THROW(computeObservability(truth, mesh, free_space, 0.3, 0.3), std::invalid_argument);
   EXPECT_THROW(computeObservability(truth, mesh, free_space, 8, -1), std::invalid_argument);
-  EXPECT_THROW(computeObservability(truth, mesh, free_space, 8, 0.3, 0.0), std::invalid_argument);
+  EXPECT_THROW(computeObservability(truth, mesh, free_space, 8, 0.3, {0.2, 0.2}),
+               std::invalid_argument);
+  EXPECT_THROW(computeObservability(truth, mesh, free_space, 8, 0.3, {-2.0, 0.5}),
+               std::invalid_argument);
   EXPECT_THROW(computeObservability(truth, mesh, FreeSpaceGroundTruth{}, 8, 0.3),
                std::invalid_argument);
 }

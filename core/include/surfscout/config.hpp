@@ -57,7 +57,7 @@ struct LoadedConfig {
 LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,
                         const ParamSpecs& schema, PluginHost& host);
 
-/// Validates an in-memory YAML text (tests, `surfscout validate -`).
+/// Validates an in-memory YAML text (tests).
 LoadedConfig loadConfigText(const std::string& text, const std::string& source_name,
                             const std::vector<Override>& overrides, const ParamSpecs& schema,
                             PluginHost& host);

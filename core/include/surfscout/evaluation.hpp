@@ -1,5 +1,5 @@
 #pragma once
-// Surface-coverage evaluation (SPEC §5): the ground-truth surface sampled
+// Surface-coverage evaluation (the paper's Section V): the ground-truth surface sampled
 // densely inside the box, which of it any sensor pose in the box could ever
 // see, and how much of it (and with what confidence) a reconstruction covers.
 // docs/evaluation.md defines every metric. All functions are deterministic,
@@ -13,6 +13,7 @@
 
 #include "surfscout/ground_truth.hpp"
 #include "surfscout/interfaces/surface_model.hpp"
+#include "surfscout/sensor_model.hpp"
 #include "surfscout/types.hpp"
 
 namespace surfscout {
@@ -64,26 +65,42 @@ SurfaceGroundTruth sampleSurface(const TriangleMesh& mesh_W, const Aabb& box_W, 
 /// sampleSurface's weights sum to, without sampling. O(triangles).
 double areaInBox(const TriangleMesh& mesh_W, const Aabb& box_W);
 
-/// Half the 60° vertical field of view: the Firefly's camera has no tilt and
-/// the robot never pitches, so it sees no direction steeper than this.
-inline constexpr double kDefaultMaxElevation_rad = std::numbers::pi / 6.0;
+/// Elevations (rad from the horizontal, up positive) of the directions from a
+/// surface point towards a sensor that can see it: [min_rad, max_rad].
+struct ViewElevations {
+  double min_rad = 0;
+  double max_rad = 0;
+};
+
+/// The bundled Firefly's: its camera has no tilt and a 60° vertical field of
+/// view, and the robot never pitches, so it sees no direction steeper than 30°.
+inline constexpr ViewElevations kLevelCameraElevations{-std::numbers::pi / 6.0,
+                                                       std::numbers::pi / 6.0};
+
+/// The elevations a level robot's camera covers along the centre column of its
+/// image (the robot can yaw to bring any point there): the camera's mount
+/// (T_B_C, a tilt included) and its vertical field of view. Exact for a camera
+/// whose image rows are level; a roll about the optical axis narrows the range
+/// that column spans, which this then reports. Throws std::invalid_argument
+/// when the vertical field of view is not in (0, pi).
+ViewElevations viewElevations(const SensorModel& sensor);
 
 /// Marks every patch (and its points) observable when a sensor could see its
 /// centre from somewhere: along one of 80 fixed directions d (16 azimuths ×
-/// elevations 0°, ±max_elevation_rad/2, ±max_elevation_rad) that leave either
-/// side of the face at most 80° from that side's normal, a point
-/// c + t·d with t in [min_range_m, max_range_m] lies inside the box in a
-/// *clear* voxel of `free_space` (reachable free, and so are its 26 neighbours
-/// inside the grid: the robot has room there), and the mesh blocks no part of
-/// the segment from c to that point. Both sides are tried because real meshes
+/// 5 elevations evenly spaced over `elevations`) that leave either side of the
+/// face at most 80° from that side's normal, a point c + t·d with t in
+/// [min_range_m, max_range_m] lies inside the box in a *clear* voxel of
+/// `free_space` (reachable free, and so are its 26 neighbours inside the
+/// grid: the robot has room there), and the mesh blocks no part of the
+/// segment from c to that point. Both sides are tried because real meshes
 /// are not consistently oriented. Sets `observable` and `observable_share`.
 /// Cost O(patches × 80 × max_range / voxel) grid look-ups plus at most one
 /// BVH query per direction. Throws std::invalid_argument when the ranges are
-/// not 0 <= min < max, max_elevation_rad is not in (0, π/2], or `free_space`
-/// is empty.
+/// not 0 <= min < max, the elevations are not -pi/2 <= min < max <= pi/2,
+/// or `free_space` is empty.
 void computeObservability(SurfaceGroundTruth& ground_truth, const TriangleMesh& mesh_W,
                           const FreeSpaceGroundTruth& free_space, double max_range_m,
-                          double min_range_m, double max_elevation_rad = kDefaultMaxElevation_rad);
+                          double min_range_m, ViewElevations elevations = kLevelCameraElevations);
 
 /// Confidence histogram bins: [0, 0.1), [0.1, 0.2), ..., [0.9, 1.0].
 inline constexpr std::size_t kConfidenceBins = 10;

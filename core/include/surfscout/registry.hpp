@@ -37,7 +37,8 @@ struct PluginInfo {
 class Registry {
  public:
   /// Registers plugin `name` of interface I. Throws RegistryError on an unknown
-  /// interface, an empty or duplicate name, or an ill-formed parameter spec.
+  /// interface or an empty or duplicate name (ParamSpecs' builders have already
+  /// thrown ParamError on an ill-formed parameter).
   template <class I>
   void add(std::string name, std::string doc, ParamSpecs params,
            std::function<std::unique_ptr<I>(const ParamSet&)> factory) {

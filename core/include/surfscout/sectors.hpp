@@ -34,7 +34,7 @@ struct Sector {
   bool has_structure = false;
 };
 
-/// Tiles box_W with sectors of sector_size_m (SPEC: 10 x 10 x 5 m), from the
+/// Tiles box_W with sectors of sector_size_m (the paper's Table I: 10 x 10 x 5 m), from the
 /// min corner, x fastest, then y, then z; the last sector along an axis is
 /// clipped to the box when the size does not divide it. vertex_W is the box
 /// centre and has_free true until buildSectorGraph fills them. Throws

@@ -1,5 +1,5 @@
 #pragma once
-// The depth camera model the SPEC fixes (90 x 60 deg, 0.3-8 m), looking along
+// The paper's depth camera model (90 x 60 deg, 0.3-8 m), looking along
 // body x, for suites and tests that need a SensorModel without a sensor plugin.
 
 #include <Eigen/Core>
