@@ -168,9 +168,12 @@ class Validator {
     return rule + "; known keys: " + (known.empty() ? "(none)" : known);
   }
 
-  bool checkRange(const YAML::Node& node, const ParamSpec& spec, const std::string& path, double x,
-                  const std::string& text) {
-    if ((spec.min && x < *spec.min) || (spec.max && x > *spec.max)) {
+  // long double: its 64-bit mantissa holds every long long exactly, so an
+  // integer one past a bound of 2^53 is not rounded onto the bound.
+  bool checkRange(const YAML::Node& node, const ParamSpec& spec, const std::string& path,
+                  long double x, const std::string& text) {
+    if ((spec.min && x < static_cast<long double>(*spec.min)) ||
+        (spec.max && x > static_cast<long double>(*spec.max))) {
       report(node, path, text, "out of range: " + spec.rule());
       return false;
     }
@@ -188,7 +191,9 @@ class Validator {
       case ParamType::kInt:
         if (scalar) {
           if (auto x = parseInt(text)) {
-            if (!checkRange(node, spec, path, static_cast<double>(*x), text)) return std::nullopt;
+            if (!checkRange(node, spec, path, static_cast<long double>(*x), text)) {
+              return std::nullopt;
+            }
             return *x;
           }
         }
@@ -514,6 +519,10 @@ PluginChoice defaultChoice(const Registry& registry, const std::string& interfac
 LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,
                         const ParamSpecs& schema, PluginHost& host) {
   const std::string source = file.string();
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) {
+    throw ConfigError({Diagnostic{source, 0, 0, "", "", "is a folder, not a config file"}});
+  }
   std::ifstream in(file);
   if (!in) {
     throw ConfigError({Diagnostic{source, 0, 0, "", "", "cannot open the config file"}});

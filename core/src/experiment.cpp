@@ -193,6 +193,13 @@ class Mission {
       free_gt_ = computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W, map_->resolution(),
                                   root.getSection("run").getDouble("ground_truth_min_passage_m"));
     }
+    if (!reachesBoxSidesOrTop(free_gt_)) {
+      throw SceneError(fmt::format(
+          "scene.start = [{}, {}, {}]: inside the structure: the free space reachable from it "
+          "({:.1f} m^3) touches neither the sides nor the top of the box",
+          scene_.start.p_W.x(), scene_.start.p_W.y(), scene_.start.p_W.z(),
+          free_gt_.free_volume_m3));
+    }
     logger_->info(
         "ground truth: {:.1f} m^3 free and reachable, {:.1f} m^3 structure, {:.1f} m^3 "
         "enclosed and {:.1f} m^3 behind passages too narrow for the robot (excluded)",
@@ -499,7 +506,15 @@ class Mission {
   void writeResults() {
     namespace fs = std::filesystem;
     const fs::path dir = options_.out_dir;
-    fs::create_directories(dir);
+    std::error_code error;
+    fs::create_directories(dir, error);
+    if (error) {
+      throw ResultsFolderError("results folder '" + dir.string() +
+                               "': cannot be created: " + error.message());
+    }
+    // Until the new metrics.json lands, the folder must not pass for a
+    // complete result, old or new.
+    fs::remove(dir / "metrics.json");
     json metrics;
     metrics["completion_time_s"] = time_s_;
     metrics["path_length_m"] = path_length_m_;
@@ -555,16 +570,23 @@ class Mission {
       const fs::path tmp = dir / ".octomap.bt.tmp";
       map_->save(tmp);
       fs::rename(tmp, dir / "octomap.bt");
+    } else {
+      fs::remove(dir / "octomap.bt");
     }
     writeSurfacePly(dir / "surface.ply", reconstruction_);
     // The whole structure, uncropped, in W: what `surfscout report` draws (docs/reports.md).
     writeMeshPly(dir / "scene_mesh.ply", scene_.mesh_W,
                  std::vector<Rgb>(scene_.mesh_W.vertices.size(), Rgb{170, 170, 170}));
-    if (config_.root.getSection("run").getBool("analyze_at_end")) writeLowConfidence(dir);
-    writeFileAtomically(dir / "metrics.json", metrics.dump(2) + "\n");
+    if (config_.root.getSection("run").getBool("analyze_at_end")) {
+      writeLowConfidence(dir);
+    } else {
+      fs::remove(dir / "low_confidence.ply");
+    }
+    if (options_.config_text.empty()) fs::remove(dir / "config.yaml");
     logger_->info("results written to {}", fs::absolute(dir).string());
     logger_->flush();
     writeFileAtomically(dir / "log.txt", log_text_.str());
+    writeFileAtomically(dir / "metrics.json", metrics.dump(2) + "\n");
   }
 
   const LoadedConfig& config_;
@@ -615,7 +637,9 @@ class Mission {
 
 ParamSpecs experimentSchema() {
   ParamSpecs specs;
-  specs.integer("seed", 1, 0, 9007199254740992.0, "", "Seed of every random stream of the run")
+  specs
+      .integer("seed", 1, 0, static_cast<double>(kMaxSeed), "",
+               "Seed of every random stream of the run")
       .textList("plugin_paths", {},
                 "Extra plugin libraries or folders to load (relative to the config file)")
       .section("scene", sceneParamSpecs(), "The structure, the box V and the start")
@@ -642,8 +666,36 @@ void constructPlugins(const LoadedConfig& config, const PluginHost& host) {
   registry.create<Planner>(root.getPlugin("planner"));
 }
 
+void checkResultsFolder(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  const std::string where = "results folder '" + dir.string() + "'";
+  if (dir.empty()) throw ResultsFolderError("results folder: the path is empty");
+  std::error_code error;
+  if (fs::exists(dir, error)) {
+    if (!fs::is_directory(dir, error))
+      throw ResultsFolderError(where + ": exists and is not a folder");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+      throw ResultsFolderError(where + ": is not writable");
+    }
+    return;
+  }
+  fs::path ancestor = fs::absolute(dir, error).parent_path();
+  while (!fs::exists(ancestor, error) && ancestor.has_relative_path()) {
+    ancestor = ancestor.parent_path();
+  }
+  if (!fs::is_directory(ancestor, error)) {
+    throw ResultsFolderError(where + ": cannot be created: '" + ancestor.string() +
+                             "' is not a folder");
+  }
+  if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
+    throw ResultsFolderError(where + ": cannot be created: '" + ancestor.string() +
+                             "' is not writable");
+  }
+}
+
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options) {
+  checkResultsFolder(options.out_dir);
   constructPlugins(config, host);
   Mission mission(config, host, options);
   return mission.run();

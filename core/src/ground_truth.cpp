@@ -353,6 +353,21 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
   return truth;
 }
 
+bool reachesBoxSidesOrTop(const FreeSpaceGroundTruth& free_space) {
+  const Eigen::Vector3i& dims = free_space.dims;
+  std::size_t cell = 0;
+  for (int k = 0; k < dims.z(); ++k) {
+    for (int j = 0; j < dims.y(); ++j) {
+      for (int i = 0; i < dims.x(); ++i, ++cell) {
+        const bool outer =
+            i == 0 || j == 0 || i == dims.x() - 1 || j == dims.y() - 1 || k == dims.z() - 1;
+        if (outer && free_space.free[cell] != 0) return true;
+      }
+    }
+  }
+  return false;
+}
+
 std::size_t countMappedFree(const FreeSpaceGroundTruth& ground_truth,
                             const std::function<bool(const Vec3&)>& is_known_free) {
   std::size_t mapped = 0;

@@ -1,5 +1,6 @@
 #include "surfscout/params.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace surfscout {
@@ -12,11 +13,15 @@ std::string formatNumber(double x) {
 }
 
 std::string rangeText(const ParamSpec& spec) {
-  if (spec.min && spec.max) {
-    return " in [" + formatNumber(*spec.min) + ", " + formatNumber(*spec.max) + "]";
-  }
-  if (spec.min) return " >= " + formatNumber(*spec.min);
-  if (spec.max) return " <= " + formatNumber(*spec.max);
+  // An integer's bounds in full: "9.0072e+15" does not tell where 2^53 ends.
+  const auto bound = [&spec](double x) {
+    return spec.type == ParamType::kInt && std::abs(x) < 1e18
+               ? std::to_string(static_cast<long long>(x))
+               : formatNumber(x);
+  };
+  if (spec.min && spec.max) return " in [" + bound(*spec.min) + ", " + bound(*spec.max) + "]";
+  if (spec.min) return " >= " + bound(*spec.min);
+  if (spec.max) return " <= " + bound(*spec.max);
   return "";
 }
 

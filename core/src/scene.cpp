@@ -84,6 +84,17 @@ RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where
                          " is not finite " + formatPoint(vertex));
       }
     }
+    // Some loaders (PLY) pass a face's indices through unchecked.
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      for (unsigned i = 0; i < face.mNumIndices; ++i) {
+        if (face.mIndices[i] >= mesh.mNumVertices) {
+          throw SceneError(where + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) +
+                           " uses vertex " + std::to_string(face.mIndices[i]) +
+                           ", but the mesh has " + std::to_string(mesh.mNumVertices) + " vertices");
+        }
+      }
+    }
   }
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                        aiProcess_PreTransformVertices);

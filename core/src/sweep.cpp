@@ -19,8 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr long long kMaxSeed = 9007199254740992LL;  // 2^53, the config's seed range
-constexpr long long kMaxSeedCount = 100000;         // a range beyond this is a typo
+constexpr long long kMaxSeedCount = 100000;  // a range beyond this is a typo
 const char* const kPlanFileName = "sweep.json";
 const char* const kRunFileName = "run.json";
 const char* const kMetricsFileName = "metrics.json";

@@ -1,6 +1,10 @@
 #pragma once
 // What every surfscout subcommand shares: the exit code of bad input, the
 // error type for it, and how numbers appear in messages.
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -20,6 +24,38 @@ inline std::string formatNumber(double value) {
   std::ostringstream out;
   out << value;
   return out.str();
+}
+
+/// CLI11 check: a whole number in [min, max], written in digits. CLI11's own
+/// integer parsing wraps "-3" into an unsigned and saturates on overflow.
+inline CLI::Validator integerIn(unsigned long long min, unsigned long long max) {
+  const std::string rule =
+      "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  return CLI::Validator(
+      [min, max, rule](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+          return rule + ", got '" + text + "'";
+        }
+        errno = 0;
+        const unsigned long long value = std::strtoull(text.c_str(), nullptr, 10);
+        if (errno == ERANGE || value < min || value > max) return rule + ", got " + text;
+        return "";
+      },
+      "INT in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+}
+
+/// CLI11 check: a finite number > 0 (CLI::PositiveNumber lets NaN through).
+inline CLI::Validator positiveFinite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(value) || !(value > 0)) {
+          return "expected a finite number > 0, got '" + text + "'";
+        }
+        return "";
+      },
+      "NUMBER > 0");
 }
 
 }  // namespace surfscout::cli

@@ -59,7 +59,7 @@ void validate(const EvalOptions& options) {
   const ParamSpecs specs = sceneParamSpecs();
   const ParamSpec& scale = *specs.find("scale");
   if (!std::isfinite(options.scale) || options.scale < *scale.min || options.scale > *scale.max) {
-    throw InputError("--scale = " + formatNumber(options.scale) + ": must be a " + scale.rule());
+    throw InputError("--scale = " + formatNumber(options.scale) + ": " + scale.rule());
   }
   if (!options.box.empty() && options.box.size() != 6) {
     throw InputError("--box: needs 6 values (xmin ymin zmin xmax ymax zmax), got " +
@@ -172,21 +172,6 @@ Vec3 floodSeed(const EvalOptions& options, const Scene& scene, const Aabb& box, 
 // flood fill then reached the space around the structure, not a sealed pocket.
 // The bottom does not count: structures stand on it, often without ground
 // faces, and their insides touch it.
-bool reachesTheBoxSidesOrTop(const FreeSpaceGroundTruth& free_space) {
-  const Eigen::Vector3i& dims = free_space.dims;
-  std::size_t cell = 0;
-  for (int k = 0; k < dims.z(); ++k) {
-    for (int j = 0; j < dims.y(); ++j) {
-      for (int i = 0; i < dims.x(); ++i, ++cell) {
-        const bool outer =
-            i == 0 || j == 0 || i == dims.x() - 1 || j == dims.y() - 1 || k == dims.z() - 1;
-        if (outer && free_space.free[cell] != 0) return true;
-      }
-    }
-  }
-  return false;
-}
-
 nlohmann::ordered_json toJson(const CoverageResult& result, const SurfaceGroundTruth& truth,
                               const FreeSpaceGroundTruth& free_space, const EvalOptions& options,
                               std::size_t input_points, const Vec3& seed) {
@@ -276,7 +261,7 @@ int runEvalCommand(const EvalOptions& options, std::ostream& out, std::ostream& 
     } catch (const SceneError& e) {
       throw InputError(std::string("--start: ") + e.what());
     }
-    if (!reachesTheBoxSidesOrTop(free_space)) {
+    if (!reachesBoxSidesOrTop(free_space)) {
       throw InputError("--start " + formatPoint(seed) +
                        ": inside the structure (the free space reachable from it, " +
                        formatNumber(free_space.free_volume_m3) +

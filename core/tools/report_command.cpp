@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -312,7 +314,7 @@ CLI::App* addReportSubcommand(CLI::App& app, ReportOptions& options) {
       ->add_option("--max-points", options.max_viewer_points,
                    "Surface points per run in the 3D viewer (a random subset beyond this)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli::integerIn(1, std::numeric_limits<std::uint32_t>::max()));
   return report;
 }
 

@@ -3,9 +3,11 @@
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cli_support.hpp"
@@ -163,7 +165,8 @@ int main(int argc, char** argv) {
   std::optional<long long> seed;
   bool no_progress = false;
   run->add_option("config", run_file, "Experiment config (YAML)")->required();
-  run->add_option("--seed", seed, "Random seed (overrides the config's seed)");
+  run->add_option("--seed", seed, "Random seed (overrides the config's seed)")
+      ->check(surfscout::cli::integerIn(0, surfscout::kMaxSeed));
   run->add_option("--out", out_dir, "Results folder")->capture_default_str();
   run->add_option("--set", run_sets, "Override a key: a.b.c=VALUE (repeatable)");
   run->add_flag("--no-progress", no_progress, "Plain log lines even on a terminal");
@@ -174,8 +177,12 @@ int main(int argc, char** argv) {
   double tour_budget_s = 10.0;
   tour->add_option("--solver", tour_solver, "Tour solver plugin")->capture_default_str();
   tour->add_option("file", tour_file, "Instance file (.tsp, .gtsp)")->required();
-  tour->add_option("--seed", tour_seed, "Random seed")->capture_default_str();
-  tour->add_option("--budget-s", tour_budget_s, "Wall-clock budget")->capture_default_str();
+  tour->add_option("--seed", tour_seed, "Random seed")
+      ->capture_default_str()
+      ->check(surfscout::cli::integerIn(0, std::numeric_limits<std::uint64_t>::max()));
+  tour->add_option("--budget-s", tour_budget_s, "Wall-clock budget")
+      ->capture_default_str()
+      ->check(surfscout::cli::positiveFinite());
 
   surfscout::EvalOptions eval_options;
   auto* eval = surfscout::addEvalSubcommand(app, eval_options);
@@ -243,6 +250,9 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const surfscout::ParamError& e) {
     std::cerr << "config error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const surfscout::ResultsFolderError& e) {
+    std::cerr << "--out: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

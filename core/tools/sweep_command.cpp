@@ -397,6 +397,11 @@ int sweepFile(const SweepOptions& options) {
   const fs::path out_dir =
       fs::absolute(options.out_dir.empty() ? fs::path("results") / sweep.name : options.out_dir)
           .lexically_normal();
+  try {
+    checkResultsFolder(out_dir);
+  } catch (const ResultsFolderError& e) {
+    throw SweepError(std::string("--out: ") + e.what());
+  }
   fs::create_directories(out_dir);
   const FolderLock lock(out_dir);
   checkNoForeignRuns(sweep, out_dir);

@@ -129,6 +129,75 @@ if m["confidence_histogram"] != e["confidence_histogram"]: sys.exit("FAIL: histo
 print(f"eval agrees: coverage {100*e['surface_coverage']:.2f} %")
 PY
     ;;
+  config_folder)
+    "$bin" validate "$work" > "$work/out" 2>&1
+    [ $? -eq 2 ] || fail "a folder as the config must exit 2"
+    grep -q "is a folder, not a config file" "$work/out" || { cat "$work/out"; fail "message"; }
+    ;;
+  bad_out)
+    # Checked before the run starts: each of these must fail at once.
+    touch "$work/afile"
+    for out in "$work/afile" "$work/afile/sub" ""; do
+      "$bin" run "$src/configs/quick_rh_nbv.yaml" --out "$out" --no-progress > "$work/out" 2>&1
+      rc=$?
+      [ $rc -eq 2 ] || { cat "$work/out"; fail "--out '$out': expected exit 2, got $rc"; }
+      grep -q -- "--out: results folder" "$work/out" || { cat "$work/out"; fail "message for '$out'"; }
+      if grep -q "results written" "$work/out"; then fail "--out '$out': the run went ahead"; fi
+    done
+    ;;
+  start_inside)
+    # The quick scene's block is closed: a start inside it is not an exploration.
+    "$bin" run "$src/configs/quick_rh_nbv.yaml" --set 'scene.start=[2,0,1,0]' --out "$work/r" \
+      --no-progress > "$work/out" 2>&1
+    rc=$?
+    [ $rc -eq 2 ] || { cat "$work/out"; fail "expected exit 2, got $rc"; }
+    grep -q "scene.start = \[2, 0, 1\]: inside the structure" "$work/out" \
+      || { cat "$work/out"; fail "message"; }
+    [ ! -e "$work/r/metrics.json" ] || fail "results written for a start inside the structure"
+    ;;
+  bad_numbers)
+    printf 'NAME: t\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nEOF\n' \
+      > "$work/t.tsp"
+    check() {  # EXPECTED-TEXT COMMAND...
+      local want=$1
+      shift
+      "$@" > "$work/out" 2>&1
+      local rc=$?
+      [ $rc -eq 2 ] || { cat "$work/out"; fail "$*: expected exit 2, got $rc"; }
+      grep -q -- "$want" "$work/out" || { cat "$work/out"; fail "$*: message lacks '$want'"; }
+    }
+    check "--seed: expected an integer in \[0, 9007199254740992\], got 9007199254740993" \
+      "$bin" run "$src/configs/quick_rh_nbv.yaml" --seed 9007199254740993 --out "$work/r"
+    check "--seed: expected an integer" \
+      "$bin" run "$src/configs/quick_rh_nbv.yaml" --seed 99999999999999999999 --out "$work/r"
+    check "seed = 9007199254740993: out of range: expected an integer in \[0, 9007199254740992\]" \
+      "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set seed=9007199254740993
+    for budget in -1 0 nan; do
+      check "--budget-s: expected a finite number > 0, got '$budget'" \
+        "$bin" tour "$work/t.tsp" --budget-s "$budget"
+    done
+    check "--seed: expected an integer" "$bin" tour "$work/t.tsp" --seed -3
+    check "--max-points: expected an integer in \[1," "$bin" report "$work" --max-points 0
+    ;;
+  rerun_replaces)
+    # A second run into the same folder leaves only its own results: none of
+    # the first run's files that it does not write itself.
+    "$bin" run "$src/configs/quick_rh_nbv.yaml" --seed 4 --out "$work/r" --no-progress \
+      --set run.max_time_s=30 > "$work/a.log" 2>&1 || { cat "$work/a.log"; fail "first run"; }
+    for f in octomap.bt low_confidence.ply; do [ -s "$work/r/$f" ] || fail "first run lacks $f"; done
+    "$bin" run "$src/configs/quick_pattern.yaml" --seed 7 --out "$work/r" --no-progress \
+      --set run.max_time_s=30 --set run.save_octomap=false --set run.analyze_at_end=false \
+      > "$work/b.log" 2>&1 || { cat "$work/b.log"; fail "second run"; }
+    for f in octomap.bt low_confidence.ply; do
+      [ ! -e "$work/r/$f" ] || fail "the first run's $f is left beside the second run's results"
+    done
+    python3 - "$work/r/metrics.json" <<'PY' || exit 1
+import json, sys
+m = json.load(open(sys.argv[1]))
+if m["seed"] != 7 or m["planner"] != "pattern": sys.exit(f"FAIL: metrics.json is not the second run's: {m['seed']}, {m['planner']}")
+PY
+    grep -q "^seed: 7" "$work/r/config.resolved.yaml" || fail "config.resolved.yaml is not the second run's"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -102,6 +102,25 @@ TEST(FreeSpace, HollowBoxInteriorIsEnclosedAndExcluded) {
   EXPECT_EQ(voxels(inside.enclosed_volume_m3), 1728u - 512u);
   EXPECT_TRUE(inside.isFree(Vec3(1.5, 1.5, 1.5)));
   EXPECT_FALSE(inside.isFree(Vec3(0.1, 0.1, 0.1)));
+  // Only the fill from outside reaches the box's sides and top.
+  EXPECT_TRUE(reachesBoxSidesOrTop(outside));
+  EXPECT_FALSE(reachesBoxSidesOrTop(inside));
+}
+
+// A slab covering the whole top seals the space below it off from the top,
+// but that space still reaches the sides; a room with walls all round and a
+// roof reaches neither, and the floor does not count.
+TEST(FreeSpace, ReachingTheBoxMeansTheSidesOrTheTopNotTheFloor) {
+  TriangleMesh roof;
+  addCube(roof, Vec3(0, 0, 2.6), Vec3(3, 3, 3));
+  EXPECT_TRUE(reachesBoxSidesOrTop(computeFreeSpace(roof, kBox, Vec3(1.5, 1.5, 1), kRes)));
+  TriangleMesh room;
+  addCube(room, Vec3(0, 0, 2.6), Vec3(3, 3, 3));
+  addCube(room, Vec3(0, 0, 0), Vec3(0.4, 3, 2.6));
+  addCube(room, Vec3(2.6, 0, 0), Vec3(3, 3, 2.6));
+  addCube(room, Vec3(0, 0, 0), Vec3(3, 0.4, 2.6));
+  addCube(room, Vec3(0, 2.6, 0), Vec3(3, 3, 2.6));
+  EXPECT_FALSE(reachesBoxSidesOrTop(computeFreeSpace(room, kBox, Vec3(1.5, 1.5, 1), kRes)));
 }
 
 TEST(FreeSpace, ColumnSearchFindsExactlyTheVoxelsOfABruteForceSearch) {

@@ -365,6 +365,14 @@ TEST(SceneErrors, NameTheFileAndTheRule) {
                             "float y\nproperty float z\nelement face 1\nproperty list uchar int "
                             "vertex_indices\nend_header\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n")))),
               AllOf(HasSubstr("inf.ply"), HasSubstr("not finite")));
+  // Assimp's PLY loader passes a face's indices through unchecked.
+  EXPECT_THAT(sceneError(sceneParams(fileScene(
+                  dir.write("index.ply",
+                            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty "
+                            "float y\nproperty float z\nelement face 1\nproperty list uchar int "
+                            "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")))),
+              AllOf(HasSubstr("index.ply"),
+                    HasSubstr("face 0 of mesh 0 uses vertex 7, but the mesh has 3 vertices")));
   EXPECT_THAT(
       sceneError(sceneParams(fileScene(dir.write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n")))),
       AllOf(HasSubstr("lines.obj"), HasSubstr("no triangles")));

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "surfscout/config.hpp"
@@ -13,6 +14,9 @@
 namespace surfscout {
 
 class PluginHost;
+
+/// Largest seed: 2^53, so that every seed is exact in metrics.json (a double in JSON).
+inline constexpr long long kMaxSeed = 1LL << 53;
 
 /// The schema of a whole experiment config: seed, plugin_paths, the core
 /// sections (scene, robot, run) and one plugin slot per interface in use.
@@ -30,8 +34,26 @@ struct RunOutcome {
   std::size_t collisions = 0;
 };
 
-/// Throws SceneError/RobotError/RegistryError for bad inputs found while
-/// building; results already written are never left half-written.
+/// A results folder that cannot be used: the message names the folder and why.
+class ResultsFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Checks, without creating anything, that results can be written to `dir`:
+/// it is a writable folder, or its nearest existing ancestor is one, so that a
+/// bad results folder fails before a run, not after it. Throws
+/// ResultsFolderError when `dir` is empty, exists and is not a folder, or
+/// cannot be created.
+void checkResultsFolder(const std::filesystem::path& dir);
+
+/// Checks options.out_dir first (ResultsFolderError). Throws
+/// SceneError/RobotError/RegistryError for bad inputs found while building.
+/// Results already written are never left half-written or mixed: the folder
+/// is created or touched only once the run has ended, its old metrics.json (the mark of
+/// a complete result) goes first and the new one is written last, and a
+/// result file this run does not write (octomap.bt, low_confidence.ply) is
+/// removed.
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options);
 

@@ -73,6 +73,12 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
                                       const Vec3& start_W, double resolution_m,
                                       double min_passage_m = 0.0);
 
+/// True when some free voxel lies on the grid's sides or top: the flood fill
+/// reached the open space around the structure. False means the start was
+/// inside a closed structure (a pocket the robot could never leave). The
+/// bottom does not count: a structure may stand on the box's floor.
+bool reachesBoxSidesOrTop(const FreeSpaceGroundTruth& free_space);
+
 /// How many ground-truth free voxels have a centre that `is_known_free` calls
 /// free (the explored fraction's numerator). Calls the predicate once per free
 /// voxel, from the calling thread.
