@@ -693,6 +693,12 @@ void checkResultsFolder(const std::filesystem::path& dir) {
   }
 }
 
+void checkRunInputs(const LoadedConfig& config, const PluginHost& host) {
+  constructPlugins(config, host);
+  buildScene(config.root.getSection("scene"));
+  loadRobot(config.root.getSection("robot"));
+}
+
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options) {
   checkResultsFolder(options.out_dir);

@@ -72,7 +72,9 @@ bool PluginHost::loadLibrary(const std::filesystem::path& path) {
 void PluginHost::loadDirectory(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
-    errors_.push_back(LoadError{dir.string(), "plugin folder does not exist"});
+    errors_.push_back(LoadError{dir.string(), std::filesystem::exists(dir, ec)
+                                                  ? "is a file, not a plugin folder"
+                                                  : "plugin folder does not exist"});
     return;
   }
   std::vector<std::filesystem::path> libraries;

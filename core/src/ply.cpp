@@ -1,5 +1,6 @@
 #include "surfscout/ply.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cctype>
@@ -126,6 +127,10 @@ class DataReader {
   double read(Scalar type, const Element& element, std::size_t row) {
     return format_ == Format::kAscii ? readAscii(element, row) : readBinary(type, element, row);
   }
+
+  /// Bytes not read yet: every row takes at least one, so no more rows than
+  /// this can follow, whatever the header claims.
+  std::size_t remainingBytes() const { return data_.size() - pos_; }
 
  private:
   std::string where(const Element& element, std::size_t row) const {
@@ -320,7 +325,7 @@ std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
     const bool has_normals = slot[3] >= 0 && slot[4] >= 0 && slot[5] >= 0;
 
     std::vector<SurfacePoint> points;
-    if (is_vertex) points.reserve(element.count);
+    if (is_vertex) points.reserve(std::min(element.count, reader.remainingBytes()));
     std::array<double, 7> values{};
     for (std::size_t row = 0; row < element.count; ++row) {
       values.fill(kNan);

@@ -575,7 +575,7 @@ void validateSweepConfigs(const Sweep& sweep, PluginHost& host) {
     const std::string key = run.config.string() + "\n" + setsJson(run.sets).dump();
     if (!seen_configs.insert(key).second) continue;
     try {
-      loadConfig(run.config, run.sets, schema, host);
+      checkRunInputs(loadConfig(run.config, run.sets, schema, host), host);
     } catch (const ConfigError& e) {
       for (Diagnostic d : e.diagnostics()) {
         const auto origin = sweep.set_origins.find(d.source);
@@ -592,6 +592,11 @@ void validateSweepConfigs(const Sweep& sweep, PluginHost& host) {
         }
         diagnostics.push_back(std::move(d));
       }
+    } catch (const std::exception& e) {
+      // Scene, robot, plugin and cross-parameter errors name their key in the text.
+      const std::string sets = run.sets.empty() ? "" : " with " + setsJson(run.sets).dump();
+      Diagnostic d{run.config.string(), 0, 0, "", "", e.what() + sets};
+      if (seen_diagnostics.insert(d.format()).second) diagnostics.push_back(std::move(d));
     }
   }
   if (!diagnostics.empty()) throw ConfigError(std::move(diagnostics));

@@ -13,6 +13,8 @@ namespace surfscout {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// 20000 nodes: a 3.2 GB distance matrix, already more than a laptop spares.
+constexpr long long kMaxDimension = 20000;
 
 /// The clusters of `problem`, a singleton per node for a plain TSP.
 std::vector<std::vector<int>> clustersOf(const TourProblem& problem) {
@@ -350,8 +352,10 @@ class TsplibParser {
 
   int positive(const std::string& value, const std::string& key, int line) const {
     long long number = 0;
-    if (!parseInteger(value, number) || number < 1 || number > std::numeric_limits<int>::max()) {
-      fail(line, key + " = '" + value + "' is not a positive integer");
+    if (!parseInteger(value, number) || number < 1 || number > kMaxDimension) {
+      fail(line, key + " = '" + value + "': expected an integer in [1, " +
+                     std::to_string(kMaxDimension) +
+                     "] (the solvers hold a full distance matrix of DIMENSION^2 doubles)");
     }
     return static_cast<int>(number);
   }

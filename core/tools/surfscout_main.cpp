@@ -217,7 +217,7 @@ int main(int argc, char** argv) {
     if (validate->parsed()) {
       const auto config =
           surfscout::loadConfig(validate_file, parseOverrides(validate_sets, {}), schema, host);
-      surfscout::constructPlugins(config, host);
+      surfscout::checkRunInputs(config, host);
       const auto& root = config.root;
       std::cout << validate_file << ": OK (planner " << root.getPlugin("planner").type << ", map "
                 << root.getPlugin("map").type << ", sensor " << root.getPlugin("sensor").type

@@ -134,6 +134,22 @@ PY
     [ $? -eq 2 ] || fail "a folder as the config must exit 2"
     grep -q "is a folder, not a config file" "$work/out" || { cat "$work/out"; fail "message"; }
     ;;
+  validate_scene)
+    # validate (and a sweep, before it runs anything) reads the scene and the robot too.
+    "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set scene.mesh=builtin:nosuch > "$work/out" 2>&1
+    [ $? -eq 2 ] || { cat "$work/out"; fail "validate with an unknown builtin must exit 2"; }
+    grep -q "builtin:nosuch" "$work/out" || { cat "$work/out"; fail "message must name the mesh"; }
+    "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set 'scene.start=[0,0,10,0]' > "$work/out" 2>&1
+    [ $? -eq 2 ] || { cat "$work/out"; fail "validate with a start outside the box must exit 2"; }
+    grep -q "outside the box" "$work/out" || { cat "$work/out"; fail "start message"; }
+    printf '%s\n' "name: badscene" "config: $src/configs/{scene}_{planner}.yaml" "scenes: [quick]" \
+      "planners: [{name: rh_nbv, label: RH-NBV}]" "seeds: {from: 1, to: 1}" \
+      "set: {scene.mesh: $work/none.ply}" > "$work/sweep.yaml"
+    "$bin" sweep "$work/sweep.yaml" --dry-run --out "$work/o" > "$work/out" 2>&1
+    [ $? -eq 2 ] || { cat "$work/out"; fail "a sweep over a missing mesh must fail validation"; }
+    grep -q "none.ply" "$work/out" || { cat "$work/out"; fail "sweep message must name the mesh"; }
+    [ ! -e "$work/o" ] || fail "a sweep that fails validation created its folder"
+    ;;
   bad_out)
     # Checked before the run starts: each of these must fail at once.
     touch "$work/afile"

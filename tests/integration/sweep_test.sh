@@ -155,10 +155,10 @@ EOF
     grep -q "badset.yaml:8:17: set.run.max_time_s = -5: out of range" "$work/out.log" || fail "bad set message"
     [ "$(grep -c "set.run.max_time_s" "$work/out.log")" -eq 1 ] || fail "one mistake, one message"
 
-    # A run that fails (no such mesh: only building the scene finds out) is
-    # kept as .failed with its console output, and the sweep exits 1.
-    cat > "$work/failing.yaml" <<EOF
-name: failing
+    # A missing mesh is found when the sweep validates its configs: exit 2,
+    # nothing run and no folder made.
+    cat > "$work/nomesh.yaml" <<EOF
+name: nomesh
 config: $src/configs/quick_rh_nbv.yaml
 scenes: [quick]
 planners: [rh_nbv]
@@ -166,13 +166,32 @@ seeds: [1]
 set:
   scene: {mesh: /nonexistent/mesh.dae, box_min_m: [0, 0, 0], box_max_m: [1, 1, 1], start: [0.5, 0.5, 0.5, 0]}
 EOF
+    "$bin" sweep "$work/nomesh.yaml" --out "$work/nomesh" > "$work/out.log" 2>&1
+    rc=$?
+    cat "$work/out.log"
+    [ $rc -eq 2 ] || fail "missing mesh: expected exit 2, got $rc"
+    grep -q "/nonexistent/mesh.dae" "$work/out.log" || fail "missing mesh: message"
+    [ ! -e "$work/nomesh" ] || fail "missing mesh: the sweep made its folder"
+
+    # A run that fails (a start inside the quick block: only the run's
+    # free-space ground truth finds out) is kept as .failed with its console
+    # output, and the sweep exits 1.
+    cat > "$work/failing.yaml" <<EOF
+name: failing
+config: $src/configs/quick_rh_nbv.yaml
+scenes: [quick]
+planners: [rh_nbv]
+seeds: [1]
+set:
+  scene: {start: [2, 0, 1, 0]}
+EOF
     "$bin" sweep "$work/failing.yaml" --out "$work/failing" > "$work/out.log" 2>&1
     rc=$?
     cat "$work/out.log"
     [ $rc -eq 1 ] || fail "failing run: expected exit 1, got $rc"
     failed=$work/failing/runs/quick/rh_nbv/seed_1.failed
     grep -q "FAILED (exit code 2); see $failed/console.txt" "$work/out.log" || fail "failing run: message"
-    grep -q "/nonexistent/mesh.dae" "$failed/console.txt" || fail "failing run: console output"
+    grep -q "inside the structure" "$failed/console.txt" || fail "failing run: console output"
     [ ! -e "$work/failing/runs/quick/rh_nbv/seed_1" ] || fail "a failed run must not look finished"
     grep -q "0 of 1 runs finished" "$work/failing/summary.md" || fail "failing run: summary"
     grep -q ",failed$" "$work/failing/results.csv" || fail "failing run: results.csv status"

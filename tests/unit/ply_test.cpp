@@ -217,6 +217,10 @@ TEST_F(PlyTest, MalformedFilesAreRejectedNamingFileAndRule) {
               HasSubstr("data ends early, at vertex 0 of 1"));
   EXPECT_THAT(readError("ply\nformat ascii 1.0\nelement vertex many\nend_header\n"),
               HasSubstr("expected 'element <name> <count>'"));
+  // A count no file of this size could hold fails on the data, not on memory.
+  EXPECT_THAT(readError("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\n"
+                        "property float x\nproperty float y\nproperty float z\nend_header\n"),
+              HasSubstr("data ends early, at vertex 0 of 4000000000000"));
 
   try {
     readSurfacePly(dir_ / "absent.ply");

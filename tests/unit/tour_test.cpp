@@ -317,7 +317,13 @@ TEST_F(TsplibReader, MalformedFilesNameTheLineAndTheRule) {
   EXPECT_THAT(error(head), HasSubstr("no NODE_COORD_SECTION"));
   EXPECT_THAT(error("TYPE: TSP\nNODE_COORD_SECTION\n"),
               HasSubstr(":2: NODE_COORD_SECTION before DIMENSION"));
-  EXPECT_THAT(error("DIMENSION: 0\n"), HasSubstr(":1: DIMENSION = '0' is not a positive integer"));
+  EXPECT_THAT(error("DIMENSION: 0\n"),
+              HasSubstr(":1: DIMENSION = '0': expected an integer in [1, 20000]"));
+  // Refused before the n^2 matrix is allocated, not by std::bad_alloc.
+  EXPECT_THAT(error("DIMENSION: 2000000000\n"),
+              HasSubstr(":1: DIMENSION = '2000000000': expected an integer in [1, 20000]"));
+  EXPECT_THAT(error("DIMENSION: 99999999999\n"),
+              HasSubstr(":1: DIMENSION = '99999999999': expected an integer in [1, 20000]"));
   EXPECT_THAT(
       error("TYPE: TSP\nDIMENSION: 2\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_SECTION\n1\n"),
       HasSubstr(":4: EDGE_WEIGHT_SECTION needs EDGE_WEIGHT_FORMAT"));

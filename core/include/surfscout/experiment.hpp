@@ -63,6 +63,12 @@ RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
 /// `surfscout validate` and before a run starts rather than midway.
 void constructPlugins(const LoadedConfig& config, const PluginHost& host);
 
+/// What `surfscout validate` and a sweep check before anything runs:
+/// constructPlugins, then the scene (mesh file, box, start; buildScene) and
+/// the robot (URDF; loadRobot). Throws what those throw. What needs the
+/// free-space ground truth (a start inside the structure) is left to the run.
+void checkRunInputs(const LoadedConfig& config, const PluginHost& host);
+
 /// Writes `text` to `file` through a temporary file and a rename, so readers
 /// never see a half-written file.
 void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
