@@ -554,6 +554,10 @@ const std::vector<std::string>& paperMetricNames() {
 }
 
 Sweep loadSweep(const fs::path& file) {
+  std::error_code error;
+  if (fs::is_directory(file, error)) {
+    throw ConfigError({Diagnostic{file.string(), 0, 0, "", "", "is a folder, not a sweep file"}});
+  }
   std::ifstream in(file);
   if (!in)
     throw ConfigError({Diagnostic{file.string(), 0, 0, "", "", "cannot open the sweep file"}});

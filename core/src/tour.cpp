@@ -269,6 +269,10 @@ std::string trim(const std::string& text) {
 class TsplibParser {
  public:
   explicit TsplibParser(std::filesystem::path file) : file_(std::move(file)) {
+    std::error_code error;
+    if (std::filesystem::is_directory(file_, error)) {
+      throw std::runtime_error(file_.string() + ": is a folder, not an instance file");
+    }
     std::ifstream in(file_);
     if (!in) throw std::runtime_error(file_.string() + ": cannot open the file");
     for (std::string line; std::getline(in, line);) lines_.push_back(line);

@@ -193,6 +193,20 @@ int main(int argc, char** argv) {
   surfscout::SweepOptions sweep_options;
   auto* sweep = surfscout::addSweepSubcommand(app, sweep_options);
 
+  // CLI11 answers a mistyped command with "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+      found = found || command->get_name() == argv[1];
+      known += (known.empty() ? "" : ", ") + command->get_name();
+    }
+    if (!found) {
+      std::cerr << "unknown command '" << argv[1] << "'; commands: " << known << "\n";
+      return kExitBadInput;
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -457,7 +457,17 @@ int runSweepCommand(const SweepOptions& options) {
   try {
     if (!options.aggregate.empty()) {
       const fs::path out_dir = fs::absolute(options.aggregate).lexically_normal();
-      std::cout << writeSweepSummary(readSweepPlan(out_dir), out_dir);
+      const Sweep sweep = readSweepPlan(out_dir);
+      // Runs write metrics.json last and atomically: a final folder without a
+      // readable one was changed by hand, and the summary leaves it out.
+      for (const SweepRun& run : sweep.runs) {
+        if (inspectRun(out_dir, run) == RunState::kInterrupted &&
+            fs::exists(finalRunDir(out_dir, run))) {
+          std::cerr << "warning: " << (finalRunDir(out_dir, run) / "metrics.json").string()
+                    << ": missing or not a complete result; the run counts as interrupted\n";
+        }
+      }
+      std::cout << writeSweepSummary(sweep, out_dir);
       return 0;
     }
     if (options.run_index) return runOne(fs::absolute(options.out_dir), *options.run_index);

@@ -53,8 +53,19 @@ PY
     grep -q "$f:12:27: run.stop_explored_fraction = 1.5: out of range" "$work/out" || fail "fraction"
     ;;
   validate_configs)
+    # Without ../shared (a fresh clone), the configs of its scenes must fail
+    # only on their missing mesh: validate checks keys and plugins first.
     for c in "$src"/configs/*.yaml; do
-      "$bin" validate "$c" || fail "$c does not validate"
+      if "$bin" validate "$c" > "$work/out" 2>&1; then
+        cat "$work/out"
+      elif [ ! -d "$src/../shared/scenes" ] &&
+           grep -q "^scene error: scene.mesh = '.*/shared/scenes/.*': file does not exist$" "$work/out" &&
+           [ "$(wc -l < "$work/out")" -eq 1 ]; then
+        echo "$c: keys and plugins OK; scene not checked: ../shared/scenes is absent"
+      else
+        cat "$work/out"
+        fail "$c does not validate"
+      fi
     done
     ;;
   bad_set)
@@ -194,6 +205,9 @@ PY
     done
     check "--seed: expected an integer" "$bin" tour "$work/t.tsp" --seed -3
     check "--max-points: expected an integer in \[1," "$bin" report "$work" --max-points 0
+    check "unknown command 'nosuchcmd'; commands: plugins, validate, run" "$bin" nosuchcmd
+    check "is a folder, not an instance file" "$bin" tour "$work"
+    check "is a folder, not a sweep file" "$bin" sweep "$work" --dry-run
     ;;
   rerun_replaces)
     # A second run into the same folder leaves only its own results: none of

@@ -219,16 +219,36 @@ EOF
     # ... and the report of the sweep (its browser check is report.browser).
     "$bin" report "$work/quick" > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "report"; }
     [ -s "$work/quick/report.html" ] || fail "no report.html"
+    # A finished run's metrics.json broken by hand: the summary leaves the run
+    # out and says which file.
+    printf '{"x":' > "$work/quick/runs/quick/sbe/seed_1/metrics.json"
+    "$bin" sweep --aggregate "$work/quick" > "$work/agg.out" 2> "$work/agg.err" \
+      || { cat "$work/agg.err"; fail "--aggregate with a broken metrics.json exited non-zero"; }
+    grep -q "runs/quick/sbe/seed_1/metrics.json: missing or not a complete result" "$work/agg.err" \
+      || { cat "$work/agg.err"; fail "--aggregate must name the broken metrics.json"; }
+    grep -q "11 of 12 runs finished" "$work/quick/summary.md" || fail "broken run counted as finished"
     ;;
   shipped)
-    # The sweeps in configs/sweeps validate and expand as documented.
+    # The sweeps in configs/sweeps validate and expand as documented. Without
+    # ../shared (a fresh clone), a sweep over its scenes must fail only on the
+    # missing meshes, every other check having passed.
     for f in "$src"/configs/sweeps/*.yaml; do
-      "$bin" sweep "$f" --out "$work/$(basename "$f" .yaml)" --dry-run > "$work/list" 2>&1 \
-        || { cat "$work/list"; fail "$f does not validate"; }
-      head -n 1 "$work/list"
+      if "$bin" sweep "$f" --out "$work/$(basename "$f" .yaml)" --dry-run > "$work/list" 2>&1; then
+        head -n 1 "$work/list"
+      elif [ ! -d "$src/../shared/scenes" ] &&
+           ! grep -v -e "^[0-9]* config errors\?:$" \
+                     -e "scene.mesh = '.*/shared/scenes/.*': file does not exist$" "$work/list" | grep -q .; then
+        echo "$f: validated except its scenes: ../shared/scenes is absent"
+        continue
+      else
+        cat "$work/list"
+        fail "$f does not validate"
+      fi
     done
-    grep -q "sweep table2: 60 runs" <("$bin" sweep "$src/configs/sweeps/table2.yaml" --out "$work/t2" --dry-run) \
-      || fail "table2 must have 2 scenes x 3 planners x 10 seeds"
+    if [ -d "$src/../shared/scenes" ]; then
+      grep -q "sweep table2: 60 runs" <("$bin" sweep "$src/configs/sweeps/table2.yaml" --out "$work/t2" --dry-run) \
+        || fail "table2 must have 2 scenes x 3 planners x 10 seeds"
+    fi
     ;;
   *)
     fail "unknown case $case_name"
