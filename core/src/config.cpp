@@ -12,6 +12,7 @@
 
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/registry.hpp"
+#include "yaml_document.hpp"
 
 namespace surfscout {
 
@@ -130,7 +131,13 @@ class Validator {
     for (const auto& spec : specs.specs()) {
       const std::string key_path = joinPath(path, spec.name);
       const YAML::Node child = absent ? YAML::Node() : node[spec.name];
-      if (child.IsDefined() && !absent) {
+      if (child.IsDefined() && !absent && child.IsNull() && spec.type == ParamType::kPlugin) {
+        // `planner: ~` or `--set planner=null` would otherwise swap in the
+        // default plugin without a word.
+        report(child, key_path, "null",
+               spec.rule() + "; leave the key out to get the default ('" +
+                   std::get<PluginChoice>(*spec.default_value).type + "')");
+      } else if (child.IsDefined() && !absent) {
         if (auto value = validateValue(child, spec, key_path)) out.values[spec.name] = *value;
       } else if (spec.type == ParamType::kPlugin || spec.type == ParamType::kSection) {
         if (auto value = validateValue(YAML::Node(), spec, key_path)) {
@@ -516,6 +523,22 @@ PluginChoice defaultChoice(const Registry& registry, const std::string& interfac
                                 defaultsOf(registry, info->params, interface + ":" + name))};
 }
 
+YAML::Node parseYamlDocument(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({Diagnostic{source, e.mark.line + 1, e.mark.column + 1, "", "",
+                                  "YAML syntax error: " + e.msg}});
+  }
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    throw ConfigError({Diagnostic{source, mark.line + 1, mark.column + 1, "", "",
+                                  "a second YAML document ('---'): the file must hold one"}});
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
 LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,
                         const ParamSpecs& schema, PluginHost& host) {
   const std::string source = file.string();
@@ -529,13 +552,7 @@ LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Ove
   }
   std::stringstream text;
   text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({Diagnostic{source, e.mark.line + 1, e.mark.column + 1, "", "",
-                                  "YAML syntax error: " + e.msg}});
-  }
+  const YAML::Node root = parseYamlDocument(text.str(), source);
   const auto base_dir = std::filesystem::absolute(file).parent_path();
   return loadTree(root, file, source, base_dir, overrides, schema, host);
 }
@@ -543,13 +560,7 @@ LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Ove
 LoadedConfig loadConfigText(const std::string& text, const std::string& source_name,
                             const std::vector<Override>& overrides, const ParamSpecs& schema,
                             PluginHost& host) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({Diagnostic{source_name, e.mark.line + 1, e.mark.column + 1, "", "",
-                                  "YAML syntax error: " + e.msg}});
-  }
+  const YAML::Node root = parseYamlDocument(text, source_name);
   return loadTree(root, source_name, source_name, std::filesystem::current_path(), overrides,
                   schema, host);
 }

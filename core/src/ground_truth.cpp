@@ -290,6 +290,12 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
     throw SceneError("free-space ground truth: box " + formatBox(box_W) +
                      " must have min < max on every axis");
   }
+  // One voxel layer would hold more volume than the box itself.
+  if (((box_W.max - box_W.min).array() < resolution_m).any()) {
+    throw SceneError("free-space ground truth: box " + formatBox(box_W) +
+                     " is thinner than one voxel (" + std::to_string(resolution_m) +
+                     " m, the map's resolution) along some axis");
+  }
   if (!box_W.contains(start_W)) {
     throw SceneError("free-space ground truth: start " + formatPoint(start_W) +
                      " is outside the box " + formatBox(box_W));

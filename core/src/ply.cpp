@@ -132,6 +132,14 @@ class DataReader {
   /// this can follow, whatever the header claims.
   std::size_t remainingBytes() const { return data_.size() - pos_; }
 
+  /// True when data follows what the header declared (ASCII: anything but
+  /// white space): the counts in the header are wrong.
+  bool hasTrailingData() const {
+    if (format_ != Format::kAscii) return pos_ < data_.size();
+    return std::any_of(data_.begin() + static_cast<std::ptrdiff_t>(pos_), data_.end(),
+                       [](char c) { return !std::isspace(static_cast<unsigned char>(c)); });
+  }
+
  private:
   std::string where(const Element& element, std::size_t row) const {
     return element.name + " " + std::to_string(row) + " of " + std::to_string(element.count);
@@ -354,8 +362,16 @@ std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
       point.confidence = values[6];
       points.push_back(point);
     }
-    // Whatever follows the vertices (faces, say) is not needed.
-    if (is_vertex) return points;
+    // Whatever follows the vertices (faces, say) is not needed; when nothing
+    // should follow, more data means the vertex count is wrong.
+    if (is_vertex) {
+      if (&element == &header.elements.back() && reader.hasTrailingData()) {
+        throw PlyError(file.string() + ": data continues after the " +
+                       std::to_string(element.count) +
+                       " vertices the header declares (a wrong 'element vertex' count?)");
+      }
+      return points;
+    }
   }
   throw PlyError(file.string() + ": the file has no 'vertex' element");
 }

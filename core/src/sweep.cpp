@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "surfscout/experiment.hpp"
+#include "yaml_document.hpp"
 
 namespace surfscout {
 namespace {
@@ -479,14 +480,7 @@ class SweepParser {
 };
 
 Sweep parseSweepText(const std::string& text, const std::string& source, const fs::path& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({Diagnostic{source, e.mark.line + 1, e.mark.column + 1, "", "",
-                                  "YAML syntax error: " + e.msg}});
-  }
-  return SweepParser(source, base_dir).parse(root);
+  return SweepParser(source, base_dir).parse(parseYamlDocument(text, source));
 }
 
 std::string readText(const fs::path& file) {
@@ -660,6 +654,7 @@ Sweep readSweepPlan(const fs::path& out_dir) {
     sweep.paper_source = plan->at("paper_source");
     plan->at("paper").get_to(sweep.paper);
     sweep.notes = plan->at("notes").get<std::vector<std::string>>();
+    std::set<std::string> dirs;
     for (const auto& r : plan->at("runs")) {
       SweepRun run;
       run.index = r.at("index");
@@ -671,6 +666,17 @@ Sweep readSweepPlan(const fs::path& out_dir) {
       run.sets = setsFromJson(r.at("sets"));
       run.dir = r.at("dir").get<std::string>();
       if (run.index != sweep.runs.size()) throw SweepError(file.string() + ": runs out of order");
+      // The plan is a file anyone can edit: a run folder must stay inside OUT.
+      const fs::path dir = run.dir.lexically_normal();
+      if (run.dir.empty() || run.dir.is_absolute() || dir.empty() || *dir.begin() == ".." ||
+          dir == ".") {
+        throw SweepError(file.string() + ": run " + std::to_string(run.index) + " dir '" +
+                         run.dir.string() + "': must be a relative path inside the sweep folder");
+      }
+      if (!dirs.insert(dir.string()).second) {
+        throw SweepError(file.string() + ": run " + std::to_string(run.index) + " dir '" +
+                         run.dir.string() + "': already the folder of an earlier run");
+      }
       sweep.runs.push_back(std::move(run));
     }
     return sweep;

@@ -10,6 +10,7 @@
 
 #include "cli_support.hpp"
 #include "surfscout/evaluation.hpp"
+#include "surfscout/experiment.hpp"
 #include "surfscout/ground_truth.hpp"
 #include "surfscout/ply.hpp"
 #include "surfscout/scene.hpp"
@@ -60,6 +61,13 @@ void validate(const EvalOptions& options) {
   const ParamSpec& scale = *specs.find("scale");
   if (!std::isfinite(options.scale) || options.scale < *scale.min || options.scale > *scale.max) {
     throw InputError("--scale = " + formatNumber(options.scale) + ": " + scale.rule());
+  }
+  // The run's own rule for the same quantity (a huge passage overflows the voxel count).
+  const ParamSpec& passage =
+      *experimentSchema().find("run")->section->find("ground_truth_min_passage_m");
+  if (!(options.min_passage_m >= *passage.min && options.min_passage_m <= *passage.max)) {
+    throw InputError("--min-passage = " + formatNumber(options.min_passage_m) + ": " +
+                     passage.rule());
   }
   if (!options.box.empty() && options.box.size() != 6) {
     throw InputError("--box: needs 6 values (xmin ymin zmin xmax ymax zmax), got " +
@@ -218,8 +226,7 @@ CLI::App* addEvalSubcommand(CLI::App& app, EvalOptions& options) {
   eval->add_option("--min-passage", options.min_passage_m,
                    "Free space counts only what lies near where a robot needing passages this "
                    "wide (m) can fly, as run.ground_truth_min_passage_m; 0 = the whole flood fill")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->capture_default_str();
   eval->add_option("--points", options.points, "The reconstruction: PLY of surface points")
       ->required();
   eval->add_option("--threshold", options.threshold_m, "Observed-point distance (m)")
@@ -259,7 +266,8 @@ int runEvalCommand(const EvalOptions& options, std::ostream& out, std::ostream& 
       free_space =
           computeFreeSpace(scene.mesh_W, box, seed, kFreeSpaceResolution_m, options.min_passage_m);
     } catch (const SceneError& e) {
-      throw InputError(std::string("--start: ") + e.what());
+      // The text names the box, the start or the passage rule it broke.
+      throw InputError(std::string("--box/--start/--min-passage: ") + e.what());
     }
     if (!reachesBoxSidesOrTop(free_space)) {
       throw InputError("--start " + formatPoint(seed) +

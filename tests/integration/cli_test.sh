@@ -161,6 +161,28 @@ PY
     grep -q "none.ply" "$work/out" || { cat "$work/out"; fail "sweep message must name the mesh"; }
     [ ! -e "$work/o" ] || fail "a sweep that fails validation created its folder"
     ;;
+  bad_yaml)
+    check() {  # EXPECTED-TEXT COMMAND...
+      local want=$1
+      shift
+      "$@" > "$work/out" 2>&1
+      local rc=$?
+      [ $rc -eq 2 ] || { cat "$work/out"; fail "$*: expected exit 2, got $rc"; }
+      grep -q -- "$want" "$work/out" || { cat "$work/out"; fail "$*: message lacks '$want'"; }
+    }
+    # An explicit null plugin slot would silently become the default plugin.
+    check "planner = null: .*leave the key out to get the default ('rh_nbv')" \
+      "$bin" validate "$src/configs/quick_sbe.yaml" --set planner=null
+    printf 'seed: 1\n---\nseed: 2\n' > "$work/two.yaml"
+    check "two.yaml:3:1: .*a second YAML document" "$bin" validate "$work/two.yaml"
+    check "thinner than one voxel" "$bin" run "$src/configs/quick_rh_nbv.yaml" --out "$work/r" \
+      --set 'scene.box_min_m=[-6,-6,0]' --set 'scene.box_max_m=[6,6,0.2]' \
+      --set 'scene.start=[-4.5,-4.5,0.1,0]'
+    "$bin" run "$src/configs/quick_rh_nbv.yaml" --out "$work/q" --no-progress --set run.max_time_s=5 \
+      > /dev/null 2>&1 || fail "short run for eval"
+    check "--min-passage = 1e+10: expected a finite number in \\[0, 100\\] m" \
+      "$bin" eval --mesh builtin:quick --points "$work/q/surface.ply" --min-passage 1e10
+    ;;
   bad_out)
     # Checked before the run starts: each of these must fail at once.
     touch "$work/afile"

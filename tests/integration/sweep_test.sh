@@ -203,6 +203,24 @@ EOF
     grep -q "sweep.json: missing or not JSON" "$work/out.log" || fail "--aggregate message"
     "$bin" sweep > "$work/out.log" 2>&1
     [ $? -eq 2 ] || fail "no sweep file must exit 2"
+
+    # A plan edited by hand may not send a run outside OUT or two runs into one folder.
+    "$bin" sweep "$src/configs/sweeps/quick.yaml" --out "$work/plan" --emit slurm > /dev/null 2>&1 \
+      || fail "--emit slurm"
+    for dir in ../../escape /tmp/escape "" . runs/quick/sbe/seed_2; do
+      python3 - "$work/plan/sweep.json" "$dir" <<'PY'
+import json, sys
+plan = json.load(open(sys.argv[1]))
+plan["runs"][0]["dir"] = sys.argv[2]
+json.dump(plan, open(sys.argv[1], "w"))
+PY
+      "$bin" sweep --out "$work/plan" --run-index 0 > "$work/out.log" 2>&1
+      rc=$?
+      [ $rc -eq 2 ] || { cat "$work/out.log"; fail "plan dir '$dir': expected exit 2, got $rc"; }
+      grep -q -e "must be a relative path inside the sweep folder" -e "already the folder of an earlier run" \
+        "$work/out.log" || { cat "$work/out.log"; fail "plan dir '$dir': message"; }
+    done
+    [ ! -e "$work/escape" ] && [ ! -e /tmp/escape ] || fail "a run escaped the sweep folder"
     ;;
   quick)
     # configs/sweeps/quick.yaml as shipped, the acceptance check of CI.

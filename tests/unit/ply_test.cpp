@@ -217,6 +217,12 @@ TEST_F(PlyTest, MalformedFilesAreRejectedNamingFileAndRule) {
               HasSubstr("data ends early, at vertex 0 of 1"));
   EXPECT_THAT(readError("ply\nformat ascii 1.0\nelement vertex many\nend_header\n"),
               HasSubstr("expected 'element <name> <count>'"));
+  EXPECT_THAT(readError(header + "1 2 3\n4 5 6\n7 8 9\n"),
+              HasSubstr("data continues after the 2 vertices the header declares"));
+  EXPECT_THAT(readError("ply\nformat binary_little_endian 1.0\nelement vertex 1\n"
+                        "property float x\nproperty float y\nproperty float z\nend_header\n" +
+                        std::string(13, '\0')),
+              HasSubstr("data continues after the 1 vertices"));
   // A count no file of this size could hold fails on the data, not on memory.
   EXPECT_THAT(readError("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\n"
                         "property float x\nproperty float y\nproperty float z\nend_header\n"),

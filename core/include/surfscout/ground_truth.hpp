@@ -18,7 +18,7 @@ namespace surfscout {
 /// voxels inside box_W count: a partial last layer (thinner than one voxel,
 /// when the box's size is not a multiple of the resolution) is left out, so
 /// that every voxel centre lies in a map cell whose own centre is in the box.
-/// A box thinner than one voxel keeps one layer. Immutable once computed; safe
+/// (computeFreeSpace refuses a box thinner than one voxel.) Immutable once computed; safe
 /// to read from several threads.
 struct FreeSpaceGroundTruth {
   double resolution_m = 0;
@@ -65,7 +65,8 @@ bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aa
 /// every reachable voxel at most r + 1 steps from them. What lies behind a
 /// narrower gap is inaccessible_volume_m3. 0 keeps the plain flood fill.
 ///
-/// Throws SceneError when the resolution is not positive, the box is empty,
+/// Throws SceneError when the resolution is not positive, the box is empty or
+/// thinner than one voxel along some axis,
 /// the grid would exceed 2^31 voxels, the start lies outside the box, the
 /// start voxel is structure, or no voxel reachable from the start fits the
 /// robot. Cost: O(voxels + surface area / resolution^2).
