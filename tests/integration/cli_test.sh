@@ -7,6 +7,15 @@ src=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+# check EXPECTED-TEXT COMMAND...: the command exits 2 (bad input) saying EXPECTED-TEXT.
+check() {
+  local want=$1
+  shift
+  "$@" > "$work/out" 2>&1
+  local rc=$?
+  [ $rc -eq 2 ] || { cat "$work/out"; fail "$*: expected exit 2, got $rc"; }
+  grep -q -- "$want" "$work/out" || { cat "$work/out"; fail "$*: message lacks '$want'"; }
+}
 
 case "$case_name" in
   version)
@@ -162,14 +171,6 @@ PY
     [ ! -e "$work/o" ] || fail "a sweep that fails validation created its folder"
     ;;
   bad_yaml)
-    check() {  # EXPECTED-TEXT COMMAND...
-      local want=$1
-      shift
-      "$@" > "$work/out" 2>&1
-      local rc=$?
-      [ $rc -eq 2 ] || { cat "$work/out"; fail "$*: expected exit 2, got $rc"; }
-      grep -q -- "$want" "$work/out" || { cat "$work/out"; fail "$*: message lacks '$want'"; }
-    }
     # An explicit null plugin slot would silently become the default plugin.
     check "planner = null: .*leave the key out to get the default ('rh_nbv')" \
       "$bin" validate "$src/configs/quick_sbe.yaml" --set planner=null
@@ -207,14 +208,6 @@ PY
   bad_numbers)
     printf 'NAME: t\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nEOF\n' \
       > "$work/t.tsp"
-    check() {  # EXPECTED-TEXT COMMAND...
-      local want=$1
-      shift
-      "$@" > "$work/out" 2>&1
-      local rc=$?
-      [ $rc -eq 2 ] || { cat "$work/out"; fail "$*: expected exit 2, got $rc"; }
-      grep -q -- "$want" "$work/out" || { cat "$work/out"; fail "$*: message lacks '$want'"; }
-    }
     check "--seed: expected an integer in \[0, 9007199254740992\], got 9007199254740993" \
       "$bin" run "$src/configs/quick_rh_nbv.yaml" --seed 9007199254740993 --out "$work/r"
     check "--seed: expected an integer" \
