@@ -22,6 +22,7 @@
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/ply.hpp"
 #include "surfscout/sectors.hpp"
+#include "surfscout/sweep.hpp"
 #include "surfscout/types.hpp"
 
 namespace surfscout {
@@ -239,11 +240,28 @@ json describeRun(const fs::path& root, const fs::path& dir, const RunPlace& plac
 /// Run folders of a sweep: runs/<scene>/<planner>[/<variant>]/seed_<n>/ (the
 /// sweep's names, core/src/sweep.cpp). The folders between the scene and the
 /// seed name the group; a run placed otherwise is placed by its metrics.
+/// With the sweep's plan (sweep.json), exactly the runs it counts as finished,
+/// as its summary does; without one, every run folder except the sweep's
+/// leftovers (.NAME.partial, NAME.failed).
 json describeSweep(const fs::path& root) {
   std::vector<fs::path> dirs;
-  for (const auto& entry : fs::recursive_directory_iterator(root / "runs")) {
-    if (entry.is_directory() && fs::is_regular_file(entry.path() / "metrics.json"))
-      dirs.push_back(entry.path());
+  if (fs::exists(sweepPlanFile(root))) {
+    try {
+      const Sweep plan = readSweepPlan(root);
+      for (const SweepRun& run : plan.runs) {
+        if (inspectRun(root, run) == RunState::kFinished) dirs.push_back(finalRunDir(root, run));
+      }
+    } catch (const SweepError& e) {
+      throw InputError(e.what());
+    }
+  } else {
+    for (const auto& entry : fs::recursive_directory_iterator(root / "runs")) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_directory() && !name.starts_with(".") && !name.ends_with(".failed") &&
+          fs::is_regular_file(entry.path() / "metrics.json")) {
+        dirs.push_back(entry.path());
+      }
+    }
   }
   if (dirs.empty()) {
     throw InputError((root / "runs").string() + ": holds no run folder (one with metrics.json)");

@@ -132,6 +132,9 @@ CASES
     ;;
   sweep_report)
     make_sweep "$work/sweep"
+    # What a killed or failed sweep run leaves is not a run of the report.
+    cp -r "$work/sweep/runs/quick/rh_nbv/seed_1" "$work/sweep/runs/quick/rh_nbv/.seed_3.partial"
+    cp -r "$work/sweep/runs/quick/rh_nbv/seed_1" "$work/sweep/runs/quick/rh_nbv/seed_4.failed"
     start=$(date +%s%N)
     expect_report "$work/sweep" 0 "report.html"
     echo "report of a 3-run sweep: $(( ($(date +%s%N) - start) / 1000000 )) ms"

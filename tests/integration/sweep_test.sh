@@ -245,6 +245,9 @@ PY
     grep -q "runs/quick/sbe/seed_1/metrics.json: missing or not a complete result" "$work/agg.err" \
       || { cat "$work/agg.err"; fail "--aggregate must name the broken metrics.json"; }
     grep -q "11 of 12 runs finished" "$work/quick/summary.md" || fail "broken run counted as finished"
+    # The report of the sweep counts the runs its summary counts.
+    "$bin" report "$work/quick" > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "report"; }
+    grep -q "<td>sbe</td><td>2</td>" "$work/quick/report.html" || fail "the report counts the broken run"
     ;;
   shipped)
     # The sweeps in configs/sweeps validate and expand as documented. Without
