@@ -354,11 +354,26 @@ int runReportCommand(const ReportOptions& options, std::ostream& out, std::ostre
     }
   }
   // Everything new goes into hidden siblings first and replaces the old
-  // report only once the script has finished.
+  // report only once the script has finished; what could stop the final
+  // renames is checked before anything is touched.
   const fs::path& dir = options.dir;
   const fs::path staging = dir / (std::string(".") + kAssetsName + ".tmp");
   const fs::path html_tmp = dir / ".report.html.tmp";
+  const fs::path html = dir / "report.html";
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    err << "report: " << dir.string() << ": not writable\n";
+    return kExitBadInput;
+  }
+  for (const fs::path& target : {html, dir / kAssetsName}) {
+    const bool want_folder = target != html;
+    if (fs::exists(target) && fs::is_directory(target) != want_folder) {
+      err << "report: " << target.string() << ": exists and is not a "
+          << (want_folder ? "folder" : "file") << "; move it away\n";
+      return kExitBadInput;
+    }
+  }
   fs::remove_all(staging);
+  fs::remove_all(html_tmp);
   fs::create_directories(staging);
   fs::copy_file(bundle, staging / bundle.filename());
   const fs::path manifest_file = staging / "manifest.json";
@@ -376,7 +391,7 @@ int runReportCommand(const ReportOptions& options, std::ostream& out, std::ostre
   fs::remove(manifest_file);
   fs::remove_all(dir / kAssetsName);
   fs::rename(staging, dir / kAssetsName);
-  fs::rename(html_tmp, dir / "report.html");
+  fs::rename(html_tmp, html);
   out << "report: " << fs::absolute(dir / "report.html").lexically_normal().string() << "\n";
   return 0;
 }

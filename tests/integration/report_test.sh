@@ -74,6 +74,16 @@ case "$case_name" in
     expect_report "$work/empty" 2 "neither a run folder (metrics.json, from \`surfscout run\`) nor a sweep folder"
     mkdir -p "$work/sweep/runs/quick/rh_nbv/seed_1"
     expect_report "$work/sweep" 2 "runs: holds no run folder (one with metrics.json)"
+    # What would stop the final renames fails before anything is written.
+    copy_run "$work/blocked"
+    mkdir "$work/blocked/report.html"
+    out=$("$bin" report "$work/blocked" 2>&1)
+    [ $? -eq 2 ] || { echo "$out"; fail "report.html as a folder: expected exit 2"; }
+    [[ "$out" == *"report.html: exists and is not a file; move it away"* ]] || fail "message: $out"
+    [ ! -e "$work/blocked/report_files" ] || fail "a refused report wrote report_files"
+    rmdir "$work/blocked/report.html"
+    mkdir "$work/blocked/.report.html.tmp"  # left by a killed report
+    expect_report "$work/blocked" 0 "report.html"
     ;;
   bad_files)
     # Each: the file to break, a Python statement breaking `text` (the file's
