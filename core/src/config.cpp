@@ -531,6 +531,8 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& source)
     throw ConfigError({Diagnostic{source, e.mark.line + 1, e.mark.column + 1, "", "",
                                   "YAML syntax error: " + e.msg}});
   }
+  // A trailing '---' (or '...') adds an empty document; only content counts.
+  while (documents.size() > 1 && documents.back().IsNull()) documents.pop_back();
   if (documents.size() > 1) {
     const YAML::Mark mark = documents[1].Mark();
     throw ConfigError({Diagnostic{source, mark.line + 1, mark.column + 1, "", "",

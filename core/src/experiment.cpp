@@ -671,6 +671,9 @@ void checkResultsFolder(const std::filesystem::path& dir) {
   const std::string where = "results folder '" + dir.string() + "'";
   if (dir.empty()) throw ResultsFolderError("results folder: the path is empty");
   std::error_code error;
+  if (fs::is_symlink(fs::symlink_status(dir, error)) && !fs::exists(dir, error)) {
+    throw ResultsFolderError(where + ": a symbolic link to nothing");
+  }
   if (fs::exists(dir, error)) {
     if (!fs::is_directory(dir, error))
       throw ResultsFolderError(where + ": exists and is not a folder");

@@ -290,8 +290,9 @@ FreeSpaceGroundTruth computeFreeSpace(const TriangleMesh& mesh_W, const Aabb& bo
     throw SceneError("free-space ground truth: box " + formatBox(box_W) +
                      " must have min < max on every axis");
   }
-  // One voxel layer would hold more volume than the box itself.
-  if (((box_W.max - box_W.min).array() < resolution_m).any()) {
+  // One voxel layer would hold more volume than the box itself (the grid's
+  // slack: 1.1 to 1.4 m is one 0.3 m layer despite rounding).
+  if (((box_W.size() / resolution_m).array() + kCandidateSlack < 1.0).any()) {
     throw SceneError("free-space ground truth: box " + formatBox(box_W) +
                      " is thinner than one voxel (" + std::to_string(resolution_m) +
                      " m, the map's resolution) along some axis");

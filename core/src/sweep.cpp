@@ -301,6 +301,12 @@ class SweepParser {
         report(it->first, "overrides." + name, name, kNameRule);
         continue;
       }
+      // yaml-cpp keeps a repeated key: two variants would share one run folder.
+      if (std::any_of(out.begin(), out.end(),
+                      [&](const SweepVariant& v) { return v.name == name; })) {
+        report(it->first, "overrides." + name, name, "listed twice");
+        continue;
+      }
       out.push_back(SweepVariant{name, settings(it->second, "overrides." + name)});
     }
     return out;

@@ -176,10 +176,6 @@ Vec3 floodSeed(const EvalOptions& options, const Scene& scene, const Aabb& box, 
                    "(a point in the free space around the structure)");
 }
 
-// True when some voxel of the grid's sides or top is reachable free space: the
-// flood fill then reached the space around the structure, not a sealed pocket.
-// The bottom does not count: structures stand on it, often without ground
-// faces, and their insides touch it.
 nlohmann::ordered_json toJson(const CoverageResult& result, const SurfaceGroundTruth& truth,
                               const FreeSpaceGroundTruth& free_space, const EvalOptions& options,
                               std::size_t input_points, const Vec3& seed) {

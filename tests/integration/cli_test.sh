@@ -176,6 +176,8 @@ PY
       "$bin" validate "$src/configs/quick_sbe.yaml" --set planner=null
     printf 'seed: 1\n---\nseed: 2\n' > "$work/two.yaml"
     check "two.yaml:3:1: .*a second YAML document" "$bin" validate "$work/two.yaml"
+    printf 'seed: 1\n---\n' > "$work/trailing.yaml"  # an empty document after it is fine
+    "$bin" validate "$work/trailing.yaml" > "$work/out" 2>&1 || { cat "$work/out"; fail "trailing ---"; }
     check "thinner than one voxel" "$bin" run "$src/configs/quick_rh_nbv.yaml" --out "$work/r" \
       --set 'scene.box_min_m=[-6,-6,0]' --set 'scene.box_max_m=[6,6,0.2]' \
       --set 'scene.start=[-4.5,-4.5,0.1,0]'
@@ -187,7 +189,8 @@ PY
   bad_out)
     # Checked before the run starts: each of these must fail at once.
     touch "$work/afile"
-    for out in "$work/afile" "$work/afile/sub" ""; do
+    ln -s "$work/nothing" "$work/dangling"
+    for out in "$work/afile" "$work/afile/sub" "" "$work/dangling"; do
       "$bin" run "$src/configs/quick_rh_nbv.yaml" --out "$out" --no-progress > "$work/out" 2>&1
       rc=$?
       [ $rc -eq 2 ] || { cat "$work/out"; fail "--out '$out': expected exit 2, got $rc"; }

@@ -155,6 +155,16 @@ EOF
     grep -q "badset.yaml:8:17: set.run.max_time_s = -5: out of range" "$work/out.log" || fail "bad set message"
     [ "$(grep -c "set.run.max_time_s" "$work/out.log")" -eq 1 ] || fail "one mistake, one message"
 
+    # Two variants of one name would share their run folders.
+    printf '%s\n' "name: twice" "config: $src/configs/quick_{planner}.yaml" "scenes: [quick]" \
+      "planners: [rh_nbv]" "seeds: [1]" "overrides:" "  fast: {run.max_time_s: 30}" \
+      "  fast: {run.max_time_s: 60}" > "$work/twice.yaml"
+    "$bin" sweep "$work/twice.yaml" --out "$work/out" --dry-run > "$work/out.log" 2>&1
+    rc=$?
+    [ $rc -eq 2 ] || { cat "$work/out.log"; fail "duplicate variant: expected exit 2, got $rc"; }
+    grep -q "twice.yaml:8:3: overrides.fast = fast: listed twice" "$work/out.log" \
+      || { cat "$work/out.log"; fail "duplicate variant message"; }
+
     # A missing mesh is found when the sweep validates its configs: exit 2,
     # nothing run and no folder made.
     cat > "$work/nomesh.yaml" <<EOF
@@ -220,7 +230,9 @@ PY
       grep -q -e "must be a relative path inside the sweep folder" -e "already the folder of an earlier run" \
         "$work/out.log" || { cat "$work/out.log"; fail "plan dir '$dir': message"; }
     done
-    [ ! -e "$work/escape" ] && [ ! -e /tmp/escape ] || fail "a run escaped the sweep folder"
+    for escaped in "$(dirname "$work")"/escape "$(dirname "$work")"/.escape.partial /tmp/escape; do
+      [ ! -e "$escaped" ] || fail "a run escaped the sweep folder: $escaped"
+    done
     ;;
   quick)
     # configs/sweeps/quick.yaml as shipped, the acceptance check of CI.

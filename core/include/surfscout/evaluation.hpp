@@ -78,11 +78,14 @@ inline constexpr ViewElevations kLevelCameraElevations{-std::numbers::pi / 6.0,
                                                        std::numbers::pi / 6.0};
 
 /// The elevations a level robot's camera covers along the centre column of its
-/// image (the robot can yaw to bring any point there): the camera's mount
-/// (T_B_C, a tilt included) and its vertical field of view. Exact for a camera
-/// whose image rows are level; a roll about the optical axis narrows the range
-/// that column spans, which this then reports. Throws std::invalid_argument
-/// when the vertical field of view is not in (0, pi).
+/// image (the robot can yaw to bring any point there): the optical axis's
+/// elevation (from T_B_C, a tilt included) plus or minus half the vertical
+/// field of view, clamped to the vertical. Exact for image rows that are
+/// level and a tilt up to half the vertical field of view (the bundled,
+/// RotorS and nbvplanner mounts); beyond that the image's corners look
+/// shallower than its centre column and the range is slightly narrow. A roll
+/// about the optical axis is ignored. Throws std::invalid_argument when the
+/// vertical field of view is not in (0, pi).
 ViewElevations viewElevations(const SensorModel& sensor);
 
 /// Marks every patch (and its points) observable when a sensor could see its

@@ -66,7 +66,8 @@ void constructPlugins(const LoadedConfig& config, const PluginHost& host);
 /// What `surfscout validate` and a sweep check before anything runs:
 /// constructPlugins, then the scene (mesh file, box, start; buildScene) and
 /// the robot (URDF; loadRobot). Throws what those throw. What needs the
-/// free-space ground truth (a start inside the structure) is left to the run.
+/// free-space ground truth (a start inside the structure, a box thinner than
+/// one map cell) is left to the run.
 void checkRunInputs(const LoadedConfig& config, const PluginHost& host);
 
 /// Writes `text` to `file` through a temporary file and a rename, so readers
