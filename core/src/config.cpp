@@ -523,6 +523,22 @@ PluginChoice defaultChoice(const Registry& registry, const std::string& interfac
                                 defaultsOf(registry, info->params, interface + ":" + name))};
 }
 
+std::string readYamlFile(const std::filesystem::path& file, const std::string& kind) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) {
+    throw ConfigError(
+        {Diagnostic{file.string(), 0, 0, "", "", "is a folder, not a " + kind + " file"}});
+  }
+  std::ifstream in(file);
+  if (!in) {
+    throw ConfigError(
+        {Diagnostic{file.string(), 0, 0, "", "", "cannot open the " + kind + " file"}});
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 YAML::Node parseYamlDocument(const std::string& text, const std::string& source) {
   std::vector<YAML::Node> documents;
   try {
@@ -544,17 +560,7 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& source)
 LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,
                         const ParamSpecs& schema, PluginHost& host) {
   const std::string source = file.string();
-  std::error_code error;
-  if (std::filesystem::is_directory(file, error)) {
-    throw ConfigError({Diagnostic{source, 0, 0, "", "", "is a folder, not a config file"}});
-  }
-  std::ifstream in(file);
-  if (!in) {
-    throw ConfigError({Diagnostic{source, 0, 0, "", "", "cannot open the config file"}});
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  const YAML::Node root = parseYamlDocument(text.str(), source);
+  const YAML::Node root = parseYamlDocument(readYamlFile(file, "config"), source);
   const auto base_dir = std::filesystem::absolute(file).parent_path();
   return loadTree(root, file, source, base_dir, overrides, schema, host);
 }

@@ -489,13 +489,6 @@ Sweep parseSweepText(const std::string& text, const std::string& source, const f
   return SweepParser(source, base_dir).parse(parseYamlDocument(text, source));
 }
 
-std::string readText(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 json setsJson(const std::vector<Override>& sets) {
   json out = json::array();
   for (const auto& o : sets) out.push_back(o.path + "=" + o.value);
@@ -554,14 +547,8 @@ const std::vector<std::string>& paperMetricNames() {
 }
 
 Sweep loadSweep(const fs::path& file) {
-  std::error_code error;
-  if (fs::is_directory(file, error)) {
-    throw ConfigError({Diagnostic{file.string(), 0, 0, "", "", "is a folder, not a sweep file"}});
-  }
-  std::ifstream in(file);
-  if (!in)
-    throw ConfigError({Diagnostic{file.string(), 0, 0, "", "", "cannot open the sweep file"}});
-  Sweep sweep = parseSweepText(readText(file), file.string(), fs::absolute(file).parent_path());
+  Sweep sweep =
+      parseSweepText(readYamlFile(file, "sweep"), file.string(), fs::absolute(file).parent_path());
   sweep.file = file;
   return sweep;
 }
@@ -730,6 +717,11 @@ fs::path partialRunDir(const fs::path& out_dir, const SweepRun& run) {
 fs::path failedRunDir(const fs::path& out_dir, const SweepRun& run) {
   const fs::path final_dir = finalRunDir(out_dir, run);
   return final_dir.parent_path() / (final_dir.filename().string() + ".failed");
+}
+
+bool isRunLeftover(const fs::path& dir) {
+  const std::string name = dir.filename().string();
+  return (name.starts_with(".") && name.ends_with(".partial")) || name.ends_with(".failed");
 }
 
 RunState inspectRun(const fs::path& out_dir, const SweepRun& run) {

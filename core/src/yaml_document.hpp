@@ -2,6 +2,7 @@
 // One YAML document from a text, the way every surfscout file is read.
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <string>
 
 namespace surfscout {
@@ -11,5 +12,9 @@ namespace surfscout {
 /// syntax error or when the text holds more than one document: yaml-cpp's
 /// Load would silently keep only the first.
 YAML::Node parseYamlDocument(const std::string& text, const std::string& source);
+
+/// The text of the `kind` file (a config, a sweep) at `file`. Throws
+/// ConfigError naming the file when it is a folder or cannot be opened.
+std::string readYamlFile(const std::filesystem::path& file, const std::string& kind);
 
 }  // namespace surfscout

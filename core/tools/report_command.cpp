@@ -256,8 +256,7 @@ json describeSweep(const fs::path& root) {
     }
   } else {
     for (const auto& entry : fs::recursive_directory_iterator(root / "runs")) {
-      const std::string name = entry.path().filename().string();
-      if (entry.is_directory() && !name.starts_with(".") && !name.ends_with(".failed") &&
+      if (entry.is_directory() && !isRunLeftover(entry.path()) &&
           fs::is_regular_file(entry.path() / "metrics.json")) {
         dirs.push_back(entry.path());
       }
@@ -360,8 +359,10 @@ int runReportCommand(const ReportOptions& options, std::ostream& out, std::ostre
   const fs::path staging = dir / (std::string(".") + kAssetsName + ".tmp");
   const fs::path html_tmp = dir / ".report.html.tmp";
   const fs::path html = dir / "report.html";
-  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
-    err << "report: " << dir.string() << ": not writable\n";
+  try {
+    checkResultsFolder(dir);
+  } catch (const ResultsFolderError& e) {
+    err << "report: " << e.what() << "\n";
     return kExitBadInput;
   }
   for (const fs::path& target : {html, dir / kAssetsName}) {

@@ -124,6 +124,10 @@ std::filesystem::path finalRunDir(const std::filesystem::path& out_dir, const Sw
 std::filesystem::path partialRunDir(const std::filesystem::path& out_dir, const SweepRun& run);
 std::filesystem::path failedRunDir(const std::filesystem::path& out_dir, const SweepRun& run);
 
+/// True for the folders a sweep leaves beside its runs (partialRunDir,
+/// failedRunDir): not results, whatever they hold.
+bool isRunLeftover(const std::filesystem::path& dir);
+
 /// Where the run stands, from its folders alone.
 RunState inspectRun(const std::filesystem::path& out_dir, const SweepRun& run);
 
