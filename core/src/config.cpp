@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -153,11 +154,19 @@ class Validator {
   }
 
  private:
+  // The innermost: `--set scene.mesh=…` creates `scene`, yet a wrong
+  // `scene.start` belongs to `--set scene.start=…`.
   const std::string* overrideFor(const std::string& path) const {
+    const std::string* best = nullptr;
+    std::size_t best_length = 0;
     for (const auto& [set_path, text] : overrides_) {
-      if (path == set_path || path.starts_with(set_path + ".")) return &text;
+      if ((path == set_path || path.starts_with(set_path + ".")) &&
+          (best == nullptr || set_path.size() > best_length)) {
+        best = &text;
+        best_length = set_path.size();
+      }
     }
-    return nullptr;
+    return best;
   }
 
   std::string unknownKeyRule(const std::string& key, const ParamSpecs& specs) const {
@@ -346,9 +355,12 @@ std::vector<std::string> splitPath(const std::string& path) {
   return parts;
 }
 
-// Applies one --set to the tree; returns a diagnostic when it cannot.
+// Applies one --set to the tree; returns a diagnostic when it cannot. The
+// maps it had to create are appended to `created` (dotted paths): what is
+// wrong inside them is the --set's doing, not the config file's.
 std::optional<Diagnostic> applyOverride(YAML::Node& root, const Override& o,
-                                        const std::string& source) {
+                                        const std::string& source,
+                                        std::vector<std::string>& created) {
   auto fail = [&](std::string rule) {
     return Diagnostic{source, 0, 0, o.path, o.value, std::move(rule)};
   };
@@ -359,11 +371,23 @@ std::optional<Diagnostic> applyOverride(YAML::Node& root, const Override& o,
     return fail("value is not valid YAML: " + e.msg);
   }
   const auto parts = splitPath(o.path);
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    if (!part.empty() && std::all_of(part.begin(), part.end(),
+                                     [](unsigned char c) { return std::isdigit(c) != 0; })) {
+      std::string list;
+      for (std::size_t k = 0; k < i; ++k) list += (k ? "." : "") + parts[k];
+      return fail("a list is set whole, not by element: --set " + list + "=[...]");
+    }
+  }
   YAML::Node cursor = root;
+  std::string path;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    path += (i ? "." : "") + parts[i];
     YAML::Node next = cursor[parts[i]];
     if (!next || next.IsNull()) {
       cursor[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      created.push_back(path);
     } else if (!next.IsMap()) {
       return fail("cannot set a key inside '" + parts[i] + "', which is not a map");
     }
@@ -385,10 +409,12 @@ LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file, const 
   std::map<std::string, std::string> override_sources;
   for (const auto& o : overrides) {
     const std::string text = "--set " + o.path + "=" + o.value;
-    if (auto d = applyOverride(root, o, text)) {
+    std::vector<std::string> created;
+    if (auto d = applyOverride(root, o, text, created)) {
       early.push_back(*d);
     } else {
       override_sources[o.path] = text;
+      for (const auto& path : created) override_sources.emplace(path, text);
     }
   }
   // plugin_paths must be loaded before the plugin sections can be checked.
@@ -422,7 +448,10 @@ LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file, const 
   LoadedConfig config;
   config.file = file;
   config.root = validator.validateMap(root, schema, "", false);
-  early.insert(early.end(), validator.diagnostics().begin(), validator.diagnostics().end());
+  // The whole-tree pass checks plugin_paths a second time.
+  for (const Diagnostic& d : validator.diagnostics()) {
+    if (!d.path.starts_with("plugin_paths")) early.push_back(d);
+  }
   if (!early.empty()) throw ConfigError(std::move(early));
   return config;
 }

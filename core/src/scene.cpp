@@ -74,6 +74,7 @@ RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where
   if (scene == nullptr) {
     throw SceneError(where + ": cannot read the mesh: " + importer.GetErrorString());
   }
+  std::size_t polygons = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& mesh = *scene->mMeshes[m];
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
@@ -94,8 +95,12 @@ RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where
                            ", but the mesh has " + std::to_string(mesh.mNumVertices) + " vertices");
         }
       }
+      if (face.mNumIndices >= 3) ++polygons;
     }
   }
+  // Without a polygon assimp's post-processing drops every mesh and reports
+  // "no output meshes", which does not say what is wrong with the file.
+  if (polygons == 0) throw SceneError(where + ": the mesh has no triangles");
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                        aiProcess_PreTransformVertices);
   if (scene == nullptr) {

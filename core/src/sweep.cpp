@@ -257,19 +257,21 @@ class SweepParser {
       report(node, path, flowText(node), "expected a map of config keys to values");
       return out;
     }
-    flatten(node, "", path, out);
+    std::map<std::string, int> lines;
+    flatten(node, "", path, out, lines);
     return out;
   }
 
+  /// `lines`: the line of each key flattened so far.
   void flatten(const YAML::Node& map, const std::string& prefix, const std::string& path,
-               std::vector<Override>& out) {
+               std::vector<Override>& out, std::map<std::string, int>& lines) {
     for (auto it = map.begin(); it != map.end(); ++it) {
       const std::string key =
           prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
       const std::string where = path + "." + it->first.Scalar();
       const YAML::Node value = it->second;
       if (value.IsMap() && value.size() > 0) {
-        flatten(value, key, where, out);
+        flatten(value, key, where, out, lines);
         continue;
       }
       if (!value || value.IsNull() || value.IsMap()) {
@@ -277,9 +279,18 @@ class SweepParser {
         continue;
       }
       Override o{key, flowText(value)};
+      // `run.max_time_s: 5` and `run: {max_time_s: 6}` are one key; which one
+      // counts would be yaml-cpp's order, not the author's intent.
+      const int line = value.Mark().line + 1;
+      if (const auto [earlier, added] = lines.emplace(key, line); !added) {
+        report(value, where, o.value,
+               "'" + key + "' is set twice in this map (also at line " +
+                   std::to_string(earlier->second) + ")");
+        continue;
+      }
       Diagnostic origin;
       origin.source = source_;
-      origin.line = value.Mark().line + 1;
+      origin.line = line;
       origin.column = value.Mark().column + 1;
       origin.path = where;
       origins_.emplace(setText(o), origin);
@@ -495,21 +506,9 @@ json setsJson(const std::vector<Override>& sets) {
   return out;
 }
 
-std::vector<Override> setsFromJson(const json& j) {
-  std::vector<Override> out;
-  for (const auto& text : j) out.push_back(parseOverride(text.get<std::string>()));
-  return out;
-}
-
 json axisJson(const std::vector<SweepAxisEntry>& entries) {
   json out = json::array();
   for (const auto& e : entries) out.push_back(json{{"name", e.name}, {"label", e.label}});
-  return out;
-}
-
-std::vector<SweepAxisEntry> axisFromJson(const json& j) {
-  std::vector<SweepAxisEntry> out;
-  for (const auto& e : j) out.push_back({e.at("name"), e.at("label")});
   return out;
 }
 
@@ -623,6 +622,88 @@ std::string sweepPlanJson(const Sweep& sweep) {
 
 fs::path sweepPlanFile(const fs::path& out_dir) { return out_dir / kPlanFileName; }
 
+namespace {
+
+/// Reads sweep.json's fields by name, so that a hand-edited plan's mistake
+/// names its field (`runs[3].seed`) rather than nlohmann's exception id.
+class PlanReader {
+ public:
+  explicit PlanReader(std::string file) : file_(std::move(file)) {}
+
+  const json& at(const json& object, const std::string& key, const std::string& where) const {
+    const std::string field = join(where, key);
+    if (!object.is_object()) fail(where.empty() ? "the plan" : where, object, "expected an object");
+    if (!object.contains(key)) fail(field, "missing");
+    return object.at(key);
+  }
+
+  const json& list(const json& object, const std::string& key, const std::string& where) const {
+    const json& value = at(object, key, where);
+    if (!value.is_array()) fail(join(where, key), value, "expected a list");
+    return value;
+  }
+
+  template <typename T>
+  T get(const json& object, const std::string& key, const std::string& where) const {
+    const json& value = at(object, key, where);
+    try {
+      return value.get<T>();
+    } catch (const json::exception& e) {
+      // "[json.exception.type_error.302] type must be number, but is string"
+      const std::string what = e.what();
+      const auto bracket = what.find("] ");
+      fail(join(where, key), value, bracket == std::string::npos ? what : what.substr(bracket + 2));
+    }
+  }
+
+  std::vector<Override> sets(const json& object, const std::string& where) const {
+    std::vector<Override> out;
+    const json& list_json = list(object, "sets", where);
+    for (std::size_t i = 0; i < list_json.size(); ++i) {
+      const std::string field = join(where, "sets") + "[" + std::to_string(i) + "]";
+      if (!list_json[i].is_string()) fail(field, list_json[i], "expected a key=value text");
+      try {
+        out.push_back(parseOverride(list_json[i].get<std::string>()));
+      } catch (const ConfigError& e) {
+        fail(field, list_json[i], e.what());
+      }
+    }
+    return out;
+  }
+
+  std::vector<SweepAxisEntry> axis(const json& plan, const std::string& key) const {
+    std::vector<SweepAxisEntry> out;
+    const json& entries = list(plan, key, "");
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const std::string where = key + "[" + std::to_string(i) + "]";
+      out.push_back({get<std::string>(entries[i], "name", where),
+                     get<std::string>(entries[i], "label", where)});
+    }
+    return out;
+  }
+
+  [[noreturn]] void fail(const std::string& field, const std::string& rule) const {
+    throw SweepError(file_ + ": " + field + ": " + rule);
+  }
+
+  [[noreturn]] void fail(const std::string& field, const json& value,
+                         const std::string& rule) const {
+    constexpr std::size_t kMaxShown = 60;
+    std::string shown = value.dump();
+    if (shown.size() > kMaxShown) shown = shown.substr(0, kMaxShown) + "...";
+    fail(field + " = " + shown, rule);
+  }
+
+ private:
+  static std::string join(const std::string& where, const std::string& key) {
+    return where.empty() ? key : where + "." + key;
+  }
+
+  std::string file_;
+};
+
+}  // namespace
+
 Sweep readSweepPlan(const fs::path& out_dir) {
   const fs::path file = sweepPlanFile(out_dir);
   const auto plan = readJson(file);
@@ -631,53 +712,53 @@ Sweep readSweepPlan(const fs::path& out_dir) {
                      ": missing or not JSON; run `surfscout sweep SWEEP.yaml --out " +
                      out_dir.string() + "` (or --emit slurm) first");
   }
-  try {
-    if (plan->at("format") != "surfscout-sweep-plan" || plan->at("version") != 1) {
-      throw SweepError(file.string() + ": not a version 1 surfscout sweep plan");
-    }
-    Sweep sweep;
-    sweep.name = plan->at("name");
-    sweep.base_dir = plan->at("base_dir").get<std::string>();
-    sweep.scenes = axisFromJson(plan->at("scenes"));
-    sweep.planners = axisFromJson(plan->at("planners"));
-    for (const auto& v : plan->at("variants")) {
-      sweep.variants.push_back(SweepVariant{v.at("name"), setsFromJson(v.at("sets"))});
-    }
-    sweep.seeds = plan->at("seeds").get<std::vector<long long>>();
-    sweep.paper_source = plan->at("paper_source");
-    plan->at("paper").get_to(sweep.paper);
-    sweep.notes = plan->at("notes").get<std::vector<std::string>>();
-    std::set<std::string> dirs;
-    for (const auto& r : plan->at("runs")) {
-      SweepRun run;
-      run.index = r.at("index");
-      run.scene = r.at("scene");
-      run.planner = r.at("planner");
-      run.variant = r.at("variant");
-      run.seed = r.at("seed");
-      run.config = r.at("config").get<std::string>();
-      run.sets = setsFromJson(r.at("sets"));
-      run.dir = r.at("dir").get<std::string>();
-      if (run.index != sweep.runs.size()) throw SweepError(file.string() + ": runs out of order");
-      // The plan is a file anyone can edit: a run folder must stay inside OUT.
-      const fs::path dir = run.dir.lexically_normal();
-      if (run.dir.empty() || run.dir.is_absolute() || dir.empty() || *dir.begin() == ".." ||
-          dir == ".") {
-        throw SweepError(file.string() + ": run " + std::to_string(run.index) + " dir '" +
-                         run.dir.string() + "': must be a relative path inside the sweep folder");
-      }
-      if (!dirs.insert(dir.string()).second) {
-        throw SweepError(file.string() + ": run " + std::to_string(run.index) + " dir '" +
-                         run.dir.string() + "': already the folder of an earlier run");
-      }
-      sweep.runs.push_back(std::move(run));
-    }
-    return sweep;
-  } catch (const json::exception& e) {
-    throw SweepError(file.string() + ": malformed sweep plan: " + e.what());
-  } catch (const ConfigError& e) {
-    throw SweepError(file.string() + ": malformed override in the plan: " + e.what());
+  const PlanReader read(file.string());
+  if (plan->value("format", json()) != "surfscout-sweep-plan" ||
+      plan->value("version", json()) != 1) {
+    throw SweepError(file.string() + ": not a version 1 surfscout sweep plan");
   }
+  Sweep sweep;
+  sweep.name = read.get<std::string>(*plan, "name", "");
+  sweep.base_dir = read.get<std::string>(*plan, "base_dir", "");
+  sweep.scenes = read.axis(*plan, "scenes");
+  sweep.planners = read.axis(*plan, "planners");
+  const json& variants = read.list(*plan, "variants", "");
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const std::string where = "variants[" + std::to_string(i) + "]";
+    sweep.variants.push_back(SweepVariant{read.get<std::string>(variants[i], "name", where),
+                                          read.sets(variants[i], where)});
+  }
+  sweep.seeds = read.get<std::vector<long long>>(*plan, "seeds", "");
+  sweep.paper_source = read.get<std::string>(*plan, "paper_source", "");
+  sweep.paper = read.get<decltype(sweep.paper)>(*plan, "paper", "");
+  sweep.notes = read.get<std::vector<std::string>>(*plan, "notes", "");
+  std::set<std::string> dirs;
+  const json& runs = read.list(*plan, "runs", "");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const json& r = runs[i];
+    const std::string where = "runs[" + std::to_string(i) + "]";
+    SweepRun run;
+    run.index = read.get<std::size_t>(r, "index", where);
+    run.scene = read.get<std::string>(r, "scene", where);
+    run.planner = read.get<std::string>(r, "planner", where);
+    run.variant = read.get<std::string>(r, "variant", where);
+    run.seed = read.get<long long>(r, "seed", where);
+    run.config = read.get<std::string>(r, "config", where);
+    run.sets = read.sets(r, where);
+    run.dir = read.get<std::string>(r, "dir", where);
+    if (run.index != i) read.fail(where + ".index", r.at("index"), "runs out of order");
+    // The plan is a file anyone can edit: a run folder must stay inside OUT.
+    const fs::path dir = run.dir.lexically_normal();
+    if (run.dir.empty() || run.dir.is_absolute() || dir.empty() || *dir.begin() == ".." ||
+        dir == ".") {
+      read.fail(where + ".dir", r.at("dir"), "must be a relative path inside the sweep folder");
+    }
+    if (!dirs.insert(dir.string()).second) {
+      read.fail(where + ".dir", r.at("dir"), "already the folder of an earlier run");
+    }
+    sweep.runs.push_back(std::move(run));
+  }
+  return sweep;
 }
 
 std::vector<std::string> runArguments(const SweepRun& run, const fs::path& out) {

@@ -40,21 +40,36 @@ using surfscout::cli::formatNumber;
 using surfscout::cli::InputError;
 
 // A metrics value is a number, or null where the metric is undefined (NaN in
-// the run, e.g. observable coverage when nothing is observable).
-enum class Kind { kNumber, kNumberOrNull, kCount, kString };
+// the run, e.g. observable coverage when nothing is observable). Times,
+// lengths and shares have the ranges a run can give: a coverage of 7.5 is a
+// broken file, not a result to plot.
+enum class Kind { kNonNegative, kFractionOrNull, kCount, kString };
 
 void requireKey(const json& object, const std::string& key, Kind kind, const std::string& where) {
   if (!object.contains(key)) throw InputError(where + ": missing key '" + key + "'");
   const json& value = object.at(key);
-  const bool ok = kind == Kind::kNumber         ? value.is_number()
-                  : kind == Kind::kNumberOrNull ? value.is_number() || value.is_null()
-                  : kind == Kind::kCount        ? value.is_number_unsigned()
-                                                : value.is_string();
+  const auto number = [&] { return value.is_number() ? value.get<double>() : -1.0; };
+  bool ok = false;
+  const char* expected = "";
+  switch (kind) {
+    case Kind::kNonNegative:
+      ok = number() >= 0;
+      expected = "a non-negative number";
+      break;
+    case Kind::kFractionOrNull:
+      ok = value.is_null() || (number() >= 0 && number() <= 1);
+      expected = "a number in [0, 1] or null";
+      break;
+    case Kind::kCount:
+      ok = value.is_number_unsigned();
+      expected = "a non-negative integer";
+      break;
+    case Kind::kString:
+      ok = value.is_string();
+      expected = "a string";
+      break;
+  }
   if (!ok) {
-    const char* expected = kind == Kind::kString   ? "a string"
-                           : kind == Kind::kCount  ? "a non-negative integer"
-                           : kind == Kind::kNumber ? "a number"
-                                                   : "a number or null";
     throw InputError(where + ": key '" + key + "' = " + value.dump() + ": must be " + expected);
   }
 }
@@ -84,10 +99,10 @@ Aabb validateMetrics(const json& metrics, const fs::path& file) {
   const std::string where = file.string();
   if (!metrics.is_object()) throw InputError(where + ": must hold a JSON object");
   for (const char* key : {"completion_time_s", "path_length_m", "wall_time_s"})
-    requireKey(metrics, key, Kind::kNumber, where);
+    requireKey(metrics, key, Kind::kNonNegative, where);
   for (const char* key :
        {"surface_coverage", "observable_coverage", "avg_confidence", "explored_free_fraction"})
-    requireKey(metrics, key, Kind::kNumberOrNull, where);
+    requireKey(metrics, key, Kind::kFractionOrNull, where);
   for (const char* key : {"collisions", "seed"}) requireKey(metrics, key, Kind::kCount, where);
   for (const char* key : {"terminated_by", "planner", "git_revision"})
     requireKey(metrics, key, Kind::kString, where);
@@ -105,9 +120,10 @@ Aabb validateMetrics(const json& metrics, const fs::path& file) {
   for (std::size_t i = 0; i < curve.size(); ++i) {
     const std::string at = where + ": coverage_curve[" + std::to_string(i) + "]";
     if (!curve[i].is_object()) throw InputError(at + " must be an object");
-    requireKey(curve[i], "t_s", Kind::kNumber, at);
+    requireKey(curve[i], "t_s", Kind::kNonNegative, at);
+    // Every curve besides time is a share the report plots on [0, 1].
     for (const auto& item : curve[i].items()) {
-      requireKey(curve[i], item.key(), Kind::kNumberOrNull, at);
+      if (item.key() != "t_s") requireKey(curve[i], item.key(), Kind::kFractionOrNull, at);
     }
     const double t_s = curve[i].at("t_s").get<double>();
     if (t_s < previous_s) {
@@ -119,7 +135,7 @@ Aabb validateMetrics(const json& metrics, const fs::path& file) {
   const json& cpu = metrics.value("cpu_time_s", json());
   if (!cpu.is_object()) throw InputError(where + ": key 'cpu_time_s' must be an object");
   for (const auto& item : cpu.items())
-    requireKey(cpu, item.key(), Kind::kNumber, where + ": cpu_time_s");
+    requireKey(cpu, item.key(), Kind::kNonNegative, where + ": cpu_time_s");
   if (!metrics.contains("scene") || !metrics.at("scene").is_object()) {
     throw InputError(where + ": key 'scene' must be an object");
   }

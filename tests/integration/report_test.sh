@@ -106,6 +106,9 @@ PY
 metrics.json|text = text[:-20]|metrics.json: not valid JSON
 metrics.json|m = json.loads(text); del m["surface_coverage"]; text = json.dumps(m)|metrics.json: missing key 'surface_coverage'
 metrics.json|m = json.loads(text); m["collisions"] = -1; text = json.dumps(m)|metrics.json: key 'collisions' = -1: must be a non-negative integer
+metrics.json|m = json.loads(text); m["surface_coverage"] = 7.5; text = json.dumps(m)|metrics.json: key 'surface_coverage' = 7.5: must be a number in [0, 1] or null
+metrics.json|m = json.loads(text); m["path_length_m"] = -3; text = json.dumps(m)|metrics.json: key 'path_length_m' = -3: must be a non-negative number
+metrics.json|m = json.loads(text); m["coverage_curve"][0]["explored_free_fraction"] = 1.5; text = json.dumps(m)|coverage_curve[0]: key 'explored_free_fraction' = 1.5: must be a number in [0, 1] or null
 metrics.json|m = json.loads(text); m["scene"]["box_max_m"] = [1, 2]; text = json.dumps(m)|metrics.json: scene: key 'box_max_m' = [1,2]: must be 3 numbers
 metrics.json|m = json.loads(text); m["coverage_curve"].append({"t_s": 1.0}); text = json.dumps(m)|]: t_s = 1 must not precede the previous
 trajectory.csv|text = text.replace("\n", "\n1,2,x,4,5\n", 1)|trajectory.csv:2: must hold 5 comma-separated finite numbers

@@ -244,6 +244,27 @@ TEST_F(ConfigTest, SetWithoutEqualsIsRejected) {
   EXPECT_THROW(parseOverride("=1"), ConfigError);
 }
 
+TEST_F(ConfigTest, AMapASetCreatesIsNamedAfterThatSet) {
+  const auto all =
+      errors(kValid, {parseOverride("sampler.mode=slow"), parseOverride("sampler.offset_m.x=1")});
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].path, "sampler.offset_m");
+  EXPECT_EQ(all[0].source, "--set sampler.offset_m.x=1");
+}
+
+TEST_F(ConfigTest, SetOfOneListElementSaysHowToSetTheList) {
+  const auto d = only(kValid, {parseOverride("sampler.offset_m.0=1")});
+  EXPECT_EQ(d.source, "--set sampler.offset_m.0=1");
+  EXPECT_THAT(d.rule,
+              HasSubstr("a list is set whole, not by element: --set sampler.offset_m=[...]"));
+}
+
+TEST_F(ConfigTest, PluginPathsThatIsNotAListIsReportedOnce) {
+  const auto d = only(std::string("plugin_paths: notalist\n") + kValid);
+  EXPECT_EQ(d.path, "plugin_paths");
+  EXPECT_THAT(d.rule, HasSubstr("expected a list of strings"));
+}
+
 TEST_F(ConfigTest, SetIntoAScalarIsRejected) {
   const auto d = only(std::string("seed: 1\n") + kValid, {parseOverride("seed.x=1")});
   EXPECT_THAT(d.rule, HasSubstr("not a map"));

@@ -376,6 +376,13 @@ TEST(SceneErrors, NameTheFileAndTheRule) {
   EXPECT_THAT(
       sceneError(sceneParams(fileScene(dir.write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n")))),
       AllOf(HasSubstr("lines.obj"), HasSubstr("no triangles")));
+  // Assimp reports a PLY without faces as "no output meshes".
+  EXPECT_THAT(sceneError(sceneParams(fileScene(
+                  dir.write("nofaces.ply",
+                            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty "
+                            "float y\nproperty float z\nelement face 0\nproperty list uchar int "
+                            "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n")))),
+              AllOf(HasSubstr("nofaces.ply"), HasSubstr("the mesh has no triangles")));
   EXPECT_THAT(sceneError(sceneParams(
                   fileScene(dir.write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")))),
               AllOf(HasSubstr("flat.obj"), HasSubstr("zero total area")));

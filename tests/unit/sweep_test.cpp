@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/sweep_summary.hpp"
@@ -144,6 +146,16 @@ TEST(Sweep, ReportsEveryMistakeWithItsPlace) {
           "s.yaml:12:7: paper.values.a.z: not a planner of this sweep; planners: p"));
 }
 
+TEST(Sweep, AKeySetTwiceInOneMapIsAnError) {
+  const TempDir dir;
+  writeConfigs(dir);
+  EXPECT_THAT(errorsOf("name: t\nconfig: 'a_p.yaml'\nscenes: [a]\nplanners: [p]\nseeds: [1]\n"
+                       "set:\n  run.max_time_s: 5\n  run: {max_time_s: 6}\n",
+                       dir),
+              ElementsAre("s.yaml:8:21: set.run.max_time_s = 6: 'run.max_time_s' is set twice in "
+                          "this map (also at line 7)"));
+}
+
 TEST(Sweep, RequiresTheCoreKeys) {
   const TempDir dir;
   const auto errors = errorsOf("notes: [x]\n", dir);
@@ -230,6 +242,40 @@ TEST(Sweep, PlanRoundTrips) {
   dir.write("bad/sweep.json", "{\"format\": \"other\"}");
   EXPECT_THROW(readSweepPlan(dir.path() / "bad"), SweepError);
   EXPECT_THROW(readSweepPlan(dir.path() / "none"), SweepError);
+}
+
+// sweep.json is a file anyone can edit: its mistakes name the field.
+TEST(Sweep, AMalformedPlanNamesTheField) {
+  const TempDir dir;
+  writeConfigs(dir);
+  const Sweep sweep = loadSweepText(
+      "name: t\nconfig: 'a_p.yaml'\nscenes: [a]\nplanners: [p]\nseeds: [1, 2]\n"
+      "set: {run.max_time_s: 9}\n",
+      "s.yaml", dir.path());
+  const auto errorOf = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json plan = nlohmann::json::parse(sweepPlanJson(sweep));
+    edit(plan);
+    dir.write("edited/sweep.json", plan.dump());
+    try {
+      readSweepPlan(dir.path() / "edited");
+    } catch (const SweepError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(errorOf([](auto& plan) { plan["runs"][1]["seed"] = "x"; }),
+              AllOf(HasSubstr("sweep.json: runs[1].seed = \"x\": "),
+                    HasSubstr("type must be number, but is string")));
+  EXPECT_THAT(errorOf([](auto& plan) { plan["runs"][0].erase("dir"); }),
+              HasSubstr("sweep.json: runs[0].dir: missing"));
+  EXPECT_THAT(errorOf([](auto& plan) { plan["runs"][0]["sets"][0] = "nokey"; }),
+              AllOf(HasSubstr("runs[0].sets[0] = \"nokey\""), HasSubstr("key.path=value")));
+  EXPECT_THAT(errorOf([](auto& plan) { plan["runs"] = 3; }),
+              HasSubstr("sweep.json: runs = 3: expected a list"));
+  EXPECT_THAT(errorOf([](auto& plan) { plan["scenes"][0] = "a"; }),
+              HasSubstr("sweep.json: scenes[0] = \"a\": expected an object"));
+  EXPECT_THAT(errorOf([](auto& plan) { plan["runs"][1]["index"] = 0; }),
+              HasSubstr("sweep.json: runs[1].index = 0: runs out of order"));
 }
 
 class SweepRuns : public ::testing::Test {
