@@ -336,7 +336,22 @@ class Validator {
                  " plugin; known: " + (known.empty() ? "(none loaded)" : known));
       return std::nullopt;
     }
+    // Only defaults can nest without end (YAML text is finite): A's default
+    // nested plugin B whose default nested plugin is A again.
+    const std::string key = spec.plugin_interface + " '" + type + "'";
+    if (absent) {
+      if (std::find(default_chain_.begin(), default_chain_.end(), key) != default_chain_.end()) {
+        std::string chain;
+        for (const auto& k : default_chain_) chain += k + " -> ";
+        report(node, path, type,
+               "the defaults nest without end (" + chain + key + "); give " + path +
+                   " explicitly, or fix the plugins' declared defaults");
+        return std::nullopt;
+      }
+      default_chain_.push_back(key);
+    }
     auto params = std::make_shared<ParamSet>(validateMap(node, info->params, path, true));
+    if (absent) default_chain_.pop_back();
     return PluginChoice{type, std::move(params)};
   }
 
@@ -345,6 +360,7 @@ class Validator {
   std::filesystem::path base_dir_;
   std::map<std::string, std::string> overrides_;
   std::vector<Diagnostic> diagnostics_;
+  std::vector<std::string> default_chain_;  // nested default plugins being expanded
 };
 
 std::vector<std::string> splitPath(const std::string& path) {
@@ -494,17 +510,24 @@ void emit(YAML::Emitter& out, const ParamSet& params) {
   out << YAML::EndMap;
 }
 
-ParamSet defaultsOf(const Registry& registry, const ParamSpecs& specs, const std::string& owner);
+// `chain`: the default plugins being expanded, outermost first.
+using DefaultChain = std::vector<std::string>;
 
-ParamValue defaultValueOf(const Registry& registry, const ParamSpec& spec,
-                          const std::string& owner) {
+PluginChoice defaultChoiceOf(const Registry& registry, const std::string& interface,
+                             const std::string& name, DefaultChain& chain);
+
+ParamSet defaultsOf(const Registry& registry, const ParamSpecs& specs, const std::string& owner,
+                    DefaultChain& chain);
+
+ParamValue defaultValueOf(const Registry& registry, const ParamSpec& spec, const std::string& owner,
+                          DefaultChain& chain) {
   if (spec.type == ParamType::kPlugin) {
-    return defaultChoice(registry, spec.plugin_interface,
-                         std::get<PluginChoice>(*spec.default_value).type);
+    return defaultChoiceOf(registry, spec.plugin_interface,
+                           std::get<PluginChoice>(*spec.default_value).type, chain);
   }
   if (spec.type == ParamType::kSection) {
     return Section{std::make_shared<const ParamSet>(
-        defaultsOf(registry, *spec.section, joinPath(owner, spec.name)))};
+        defaultsOf(registry, *spec.section, joinPath(owner, spec.name), chain))};
   }
   if (!spec.default_value) {
     throw RegistryError(joinPath(owner, spec.name) + " has no default value");
@@ -512,13 +535,36 @@ ParamValue defaultValueOf(const Registry& registry, const ParamSpec& spec,
   return *spec.default_value;
 }
 
-ParamSet defaultsOf(const Registry& registry, const ParamSpecs& specs, const std::string& owner) {
+ParamSet defaultsOf(const Registry& registry, const ParamSpecs& specs, const std::string& owner,
+                    DefaultChain& chain) {
   ParamSet out;
   out.owner = owner;
   for (const auto& spec : specs.specs()) {
-    out.values[spec.name] = defaultValueOf(registry, spec, owner);
+    out.values[spec.name] = defaultValueOf(registry, spec, owner, chain);
   }
   return out;
+}
+
+PluginChoice defaultChoiceOf(const Registry& registry, const std::string& interface,
+                             const std::string& name, DefaultChain& chain) {
+  const PluginInfo* info = registry.find(interface, name);
+  if (!info) {
+    std::string known;
+    for (const auto& n : registry.names(interface)) known += (known.empty() ? "" : ", ") + n;
+    throw RegistryError("unknown " + interface + " plugin '" + name +
+                        "'; known: " + (known.empty() ? "(none loaded)" : known));
+  }
+  const std::string key = interface + " '" + name + "'";
+  if (std::find(chain.begin(), chain.end(), key) != chain.end()) {
+    std::string text;
+    for (const auto& k : chain) text += k + " -> ";
+    throw RegistryError("the plugins' declared defaults nest without end (" + text + key + ")");
+  }
+  chain.push_back(key);
+  PluginChoice choice{name, std::make_shared<const ParamSet>(
+                                defaultsOf(registry, info->params, interface + ":" + name, chain))};
+  chain.pop_back();
+  return choice;
 }
 
 }  // namespace
@@ -541,15 +587,8 @@ Override parseOverride(const std::string& arg) {
 
 PluginChoice defaultChoice(const Registry& registry, const std::string& interface,
                            const std::string& name) {
-  const PluginInfo* info = registry.find(interface, name);
-  if (!info) {
-    std::string known;
-    for (const auto& n : registry.names(interface)) known += (known.empty() ? "" : ", ") + n;
-    throw RegistryError("unknown " + interface + " plugin '" + name +
-                        "'; known: " + (known.empty() ? "(none loaded)" : known));
-  }
-  return PluginChoice{name, std::make_shared<const ParamSet>(
-                                defaultsOf(registry, info->params, interface + ":" + name))};
+  DefaultChain chain;
+  return defaultChoiceOf(registry, interface, name, chain);
 }
 
 std::string readYamlFile(const std::filesystem::path& file, const std::string& kind) {

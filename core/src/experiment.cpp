@@ -35,6 +35,32 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
+/// Runs one call into a plugin; an exception that is not bad input becomes a
+/// PluginFailure naming `call` ("planner 'sbe': plan()"), since a bare
+/// what() does not say which of seven plugins failed.
+template <class F>
+decltype(auto) callPlugin(const std::string& call, F&& f) {
+  try {
+    return f();
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const ParamError&) {
+    throw;
+  } catch (const SceneError&) {
+    throw;
+  } catch (const RobotError&) {
+    throw;
+  } catch (const RegistryError&) {
+    throw;
+  } catch (const PluginFailure&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginFailure(call + " threw: " + e.what());
+  } catch (...) {
+    throw PluginFailure(call + " threw an exception that is not a std::exception");
+  }
+}
+
 ParamSpecs runParamSpecs() {
   ParamSpecs specs;
   specs.real("max_time_s", 7200, 1, 1e7, "s", "Simulated-time limit of the run")
@@ -123,7 +149,7 @@ class Mission {
       PlanResult plan;
       {
         ScopedCpuTimer timer(cpu_s_, "planning");
-        plan = planner_->plan(q_);
+        plan = callPlugin(slot("planner", "plan()"), [&] { return planner_->plan(q_); });
       }
       ++plan_calls_;
       // Every decision goes to log.txt (not the terminal): what a planner
@@ -177,17 +203,25 @@ class Mission {
         scene_.cleanup.duplicate_removed, scene_.box_W.min.x(), scene_.box_W.min.y(),
         scene_.box_W.min.z(), scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z());
     robot_ = loadRobot(root.getSection("robot"));
-    map_ = registry_.create<VolumetricMap>(root.getPlugin("map"));
-    map_->setup(scene_.box_W);
-    sensor_ = registry_.create<Sensor>(root.getPlugin("sensor"));
-    sensor_->setup(scene_, rng.derive("sensor"));
+    callPlugin(slot("map", "construction and setup()"), [&] {
+      map_ = registry_.create<VolumetricMap>(root.getPlugin("map"));
+      map_->setup(scene_.box_W);
+    });
+    callPlugin(slot("sensor", "construction and setup()"), [&] {
+      sensor_ = registry_.create<Sensor>(root.getPlugin("sensor"));
+      sensor_->setup(scene_, rng.derive("sensor"));
+    });
     // The sensor plugin knows its optics; where it sits on the robot is the URDF's.
     sensor_model_ = sensor_->model();
     sensor_model_.T_B_C = robot_.T_B_C;
-    surface_ = registry_.create<SurfaceModel>(root.getPlugin("surface"));
-    surface_->setup(scene_.box_W);
-    checker_ = registry_.create<CollisionChecker>(root.getPlugin("collision"));
-    checker_->setup(robot_, *map_);
+    callPlugin(slot("surface", "construction and setup()"), [&] {
+      surface_ = registry_.create<SurfaceModel>(root.getPlugin("surface"));
+      surface_->setup(scene_.box_W);
+    });
+    callPlugin(slot("collision", "construction and setup()"), [&] {
+      checker_ = registry_.create<CollisionChecker>(root.getPlugin("collision"));
+      checker_->setup(robot_, *map_);
+    });
     {
       ScopedCpuTimer timer(cpu_s_, "ground_truth");
       free_gt_ = computeFreeSpace(scene_.mesh_W, scene_.box_W, scene_.start.p_W, map_->resolution(),
@@ -229,8 +263,10 @@ class Mission {
     context.robot = robot_;
     context.box_W = scene_.box_W;
     context.rng = rng.derive("planner");
-    planner_ = registry_.create<Planner>(root.getPlugin("planner"));
-    planner_->setup(context);
+    callPlugin(slot("planner", "construction and setup()"), [&] {
+      planner_ = registry_.create<Planner>(root.getPlugin("planner"));
+      planner_->setup(context);
+    });
     q_ = scene_.start;
     frame_period_s_ = 1.0 / sensor_->rateHz();
     record();
@@ -266,15 +302,16 @@ class Mission {
     DepthImage frame;
     {
       ScopedCpuTimer timer(cpu_s_, "sensor");
-      frame = sensor_->capture(T_W_C, time_s_);
+      frame =
+          callPlugin(slot("sensor", "capture()"), [&] { return sensor_->capture(T_W_C, time_s_); });
     }
     {
       ScopedCpuTimer timer(cpu_s_, "mapping");
-      map_->integrate(frame);
+      callPlugin(slot("map", "integrate()"), [&] { map_->integrate(frame); });
     }
     {
       ScopedCpuTimer timer(cpu_s_, "surface_model");
-      surface_->integrate(frame);
+      callPlugin(slot("surface", "integrate()"), [&] { surface_->integrate(frame); });
     }
     ++frames_;
     since_frame_s_ = 0;
@@ -425,7 +462,8 @@ class Mission {
 
   void addCoveragePoint() {
     ScopedCpuTimer timer(cpu_s_, "metrics");
-    reconstruction_ = surface_->extract(scene_.box_W);
+    reconstruction_ =
+        callPlugin(slot("surface", "extract()"), [&] { return surface_->extract(scene_.box_W); });
     coverage_ = evaluateCoverage(surface_gt_, reconstruction_,
                                  config_.root.getSection("run").getDouble("coverage_threshold_m"));
     coverage_curve_.push_back(json{{"t_s", time_s_},
@@ -481,6 +519,11 @@ class Mission {
     }
   }
 
+  /// "planner 'sbe': plan()": what callPlugin names.
+  std::string slot(const char* key, const char* call) const {
+    return std::string(key) + " '" + config_.root.getPlugin(key).type + "': " + call;
+  }
+
   void terminate(std::string by, std::string message) {
     terminated_by_ = std::move(by);
     termination_message_ = std::move(message);
@@ -488,12 +531,14 @@ class Mission {
 
   /// P_surf over the whole box, for inspection (planners run their own, local analyses).
   void writeLowConfidence(const std::filesystem::path& dir) {
-    auto analyzer = registry_.create<SurfaceAnalyzer>(config_.root.getPlugin("analysis"));
-    analyzer->setup();
     SurfaceAnalysis analysis;
     {
       ScopedCpuTimer timer(cpu_s_, "analysis");
-      analysis = analyzer->analyze(reconstruction_, scene_.box_W, surface_->resolution());
+      analysis = callPlugin(slot("analysis", "analyze()"), [&] {
+        auto analyzer = registry_.create<SurfaceAnalyzer>(config_.root.getPlugin("analysis"));
+        analyzer->setup();
+        return analyzer->analyze(reconstruction_, scene_.box_W, surface_->resolution());
+      });
     }
     if (analysis.status != SurfaceAnalysis::Status::kOk) {
       logger_->info("surface analysis at the end: {}", analysis.message);

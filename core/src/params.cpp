@@ -1,5 +1,7 @@
 #include "surfscout/params.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -86,11 +88,88 @@ std::string ParamSpec::rule() const {
   return "";
 }
 
+namespace {
+
+// A config key and a --set path segment: a dot would split it, a space or a
+// leading digit would not survive YAML unquoted.
+bool isParameterName(const std::string& name) {
+  if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) {
+    return false;
+  }
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+bool inRange(const ParamSpec& spec, double x) {
+  return std::isfinite(x) && !(spec.min && x < *spec.min) && !(spec.max && x > *spec.max);
+}
+
+// A default the validator would refuse makes the written config.resolved.yaml
+// fail to load again, and blames the user for the plugin's declaration.
+void checkDeclaration(const ParamSpec& spec) {
+  const auto fail = [&spec](const std::string& what) {
+    throw ParamError("parameter '" + spec.name + "': " + what);
+  };
+  if ((spec.min && std::isnan(*spec.min)) || (spec.max && std::isnan(*spec.max))) {
+    fail("a bound is NaN");
+  }
+  if (spec.min && spec.max && *spec.min > *spec.max) {
+    fail("min " + formatNumber(*spec.min) + " is above max " + formatNumber(*spec.max));
+  }
+  if (!spec.default_value) return;
+  const ParamValue& value = *spec.default_value;
+  switch (spec.type) {
+    case ParamType::kInt:
+      if (!inRange(spec, static_cast<double>(std::get<long long>(value)))) {
+        fail("default " + std::to_string(std::get<long long>(value)) + " breaks its own rule (" +
+             spec.rule() + ")");
+      }
+      break;
+    case ParamType::kDouble:
+      if (!inRange(spec, std::get<double>(value))) {
+        fail("default " + formatNumber(std::get<double>(value)) + " breaks its own rule (" +
+             spec.rule() + ")");
+      }
+      break;
+    case ParamType::kString: {
+      const auto& text = std::get<std::string>(value);
+      if (!spec.allowed.empty() &&
+          std::find(spec.allowed.begin(), spec.allowed.end(), text) == spec.allowed.end()) {
+        fail("default '" + text + "' breaks its own rule (" + spec.rule() + ")");
+      }
+      break;
+    }
+    case ParamType::kDoubleList: {
+      // An empty default means "not given" (the owner then requires or derives it).
+      const auto& list = std::get<std::vector<double>>(value);
+      const bool size_ok = list.empty() || spec.list_size == 0 || list.size() == spec.list_size;
+      if (!size_ok ||
+          !std::all_of(list.begin(), list.end(), [&](double x) { return inRange(spec, x); })) {
+        std::string shown;
+        for (const double x : list) shown += (shown.empty() ? "" : ", ") + formatNumber(x);
+        fail("default [" + shown + "] breaks its own rule (" + spec.rule() + ")");
+      }
+      break;
+    }
+    case ParamType::kPlugin:
+      if (std::get<PluginChoice>(value).type.empty()) fail("no default plugin named");
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace
+
 ParamSpecs& ParamSpecs::add(ParamSpec spec) {
   if (find(spec.name)) throw ParamError("parameter '" + spec.name + "' declared twice");
-  if (spec.name.empty() || spec.name == "type") {
-    throw ParamError("parameter name '" + spec.name + "' is reserved or empty");
+  if (spec.name == "type") throw ParamError("parameter name 'type' is reserved");
+  if (!isParameterName(spec.name)) {
+    throw ParamError("parameter name '" + spec.name +
+                     "': expected letters, digits and '_', not starting with a digit");
   }
+  checkDeclaration(spec);
   specs_.push_back(std::move(spec));
   return *this;
 }
@@ -200,8 +279,9 @@ const ParamSpec* ParamSpecs::find(const std::string& name) const {
 const ParamValue& ParamSet::at(const std::string& name) const {
   auto it = values.find(name);
   if (it == values.end()) {
-    throw ParamError((owner.empty() ? std::string("<root>") : owner) + ": no parameter '" + name +
-                     "'");
+    throw ParamError(
+        (owner.empty() ? std::string("<root>") : owner) + ": the code reads parameter '" + name +
+        "', which is not declared (a bug in the plugin or the core, not in the config)");
   }
   return it->second;
 }
@@ -211,7 +291,9 @@ template <class T>
 const T& get(const ParamValue& value, const std::string& owner, const std::string& name,
              const char* type) {
   if (const T* typed = std::get_if<T>(&value)) return *typed;
-  throw ParamError(owner + "." + name + " is not of type " + type);
+  throw ParamError(
+      owner + "." + name + " is read as " + type +
+      ", which is not its declared type (a bug in the plugin or the core, not in the config)");
 }
 }  // namespace
 

@@ -78,11 +78,27 @@ void PluginHost::loadDirectory(const std::filesystem::path& dir) {
     return;
   }
   std::vector<std::filesystem::path> libraries;
+  std::vector<std::string> skipped;  // shared objects the lib*.so rule leaves out
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const auto name = entry.path().filename().string();
     if (entry.is_regular_file() && name.starts_with("lib") && entry.path().extension() == ".so") {
       libraries.push_back(entry.path());
+    } else if (entry.is_regular_file() &&
+               (entry.path().extension() == ".so" || name.find(".so.") != std::string::npos)) {
+      skipped.push_back(name);
     }
+  }
+  // A folder named as a plugin path that yields nothing is a mistake the user
+  // would otherwise only meet as "unknown plugin".
+  if (libraries.empty()) {
+    std::sort(skipped.begin(), skipped.end());
+    std::string reason = "no plugin library (lib*.so) in this folder";
+    if (!skipped.empty()) {
+      reason += "; not loaded, as the name does not match:";
+      for (const auto& name : skipped) reason += " " + name;
+    }
+    errors_.push_back(LoadError{dir.string(), reason});
+    return;
   }
   std::sort(libraries.begin(), libraries.end());
   for (const auto& library : libraries) loadLibrary(library);

@@ -1,6 +1,7 @@
 #include "surfscout/registry.hpp"
 
 #include <algorithm>
+#include <cctype>
 
 namespace surfscout {
 
@@ -11,18 +12,71 @@ const std::vector<std::string>& knownInterfaces() {
   return kInterfaces;
 }
 
-void Registry::addEntry(PluginInfo info, std::unique_ptr<FactoryBase> factory) {
+namespace {
+
+bool isKnownInterface(const std::string& interface) {
   const auto& known = knownInterfaces();
-  if (std::find(known.begin(), known.end(), info.interface) == known.end()) {
+  return std::find(known.begin(), known.end(), interface) != known.end();
+}
+
+std::string knownInterfaceList() {
+  std::string out;
+  for (const auto& i : knownInterfaces()) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
+// Nested plugin parameters (in sections too) must name a real interface, and
+// a default naming the plugin itself would expand its defaults forever.
+void checkNestedPlugins(const PluginInfo& info, const ParamSpecs& specs, const std::string& path) {
+  for (const ParamSpec& spec : specs.specs()) {
+    const std::string key = path.empty() ? spec.name : path + "." + spec.name;
+    if (spec.type == ParamType::kSection && spec.section) {
+      checkNestedPlugins(info, *spec.section, key);
+    }
+    if (spec.type != ParamType::kPlugin) continue;
+    const std::string where =
+        info.interface + " plugin '" + info.name + "': parameter '" + key + "'";
+    if (!isKnownInterface(spec.plugin_interface)) {
+      throw RegistryError(where + ": unknown interface '" + spec.plugin_interface +
+                          "'; known: " + knownInterfaceList());
+    }
+    if (spec.plugin_interface == info.interface &&
+        std::get<PluginChoice>(*spec.default_value).type == info.name) {
+      throw RegistryError(where +
+                          ": defaults to the plugin itself, whose defaults would then "
+                          "nest without end");
+    }
+  }
+}
+
+}  // namespace
+
+void Registry::addEntry(PluginInfo info, std::unique_ptr<FactoryBase> factory) {
+  if (!isKnownInterface(info.interface)) {
     throw RegistryError("unknown interface '" + info.interface + "' for plugin '" + info.name +
-                        "'");
+                        "'; known: " + knownInterfaceList());
   }
   if (info.name.empty()) throw RegistryError("a " + info.interface + " plugin has an empty name");
+  // The name is written as `type:` in YAML and in folder names of sweeps.
+  if (std::isdigit(static_cast<unsigned char>(info.name[0])) ||
+      !std::all_of(info.name.begin(), info.name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+      })) {
+    throw RegistryError(info.interface + " plugin name '" + info.name +
+                        "': expected letters, digits and '_', not starting with a digit");
+  }
+  checkNestedPlugins(info, info.params, "");
   Key key{info.interface, info.name};
   if (entries_.count(key)) {
     throw RegistryError("duplicate " + info.interface + " plugin '" + info.name + "'");
   }
   entries_.emplace(std::move(key), Entry{std::move(info), std::move(factory)});
+}
+
+void Registry::throwNullFactory(const PluginInfo& info) {
+  throw RegistryError("the factory of " + info.interface + " plugin '" + info.name + "'" +
+                      (info.library.empty() ? "" : " (" + info.library + ")") +
+                      " returned no object");
 }
 
 const Registry::Entry& Registry::lookup(const std::string& interface,

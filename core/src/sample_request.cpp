@@ -1,5 +1,7 @@
 #include "surfscout/sample_request.hpp"
 
+#include <stdexcept>
+
 namespace surfscout {
 
 std::optional<std::string> sampleRequestRejection(const SampleRequest& request,
@@ -9,6 +11,26 @@ std::optional<std::string> sampleRequestRejection(const SampleRequest& request,
   if (!region.contains(request.root.p_W)) return "root outside the region";
   if (!checker.isFree(request.root, request.unknown)) return "root configuration is not free";
   return std::nullopt;
+}
+
+void checkSampleTree(const SampleTree& tree, const std::string& sampler) {
+  if (tree.status != SampleStatus::kOk) return;
+  const auto fail = [&sampler](const std::string& what) {
+    throw std::logic_error("sampler '" + sampler +
+                           "' returned a tree that breaks the Sampler "
+                           "contract: " +
+                           what);
+  };
+  if (tree.nodes.empty()) fail("status kOk without nodes (node 0 must be the root)");
+  if (tree.nodes[0].parent != -1)
+    fail("node 0 has parent " + std::to_string(tree.nodes[0].parent) + ", not -1");
+  for (std::size_t i = 1; i < tree.nodes.size(); ++i) {
+    const int parent = tree.nodes[i].parent;
+    if (parent < 0 || static_cast<std::size_t>(parent) >= i) {
+      fail("node " + std::to_string(i) + " has parent " + std::to_string(parent) +
+           "; parents come before children");
+    }
+  }
 }
 
 }  // namespace surfscout

@@ -9,15 +9,33 @@
 #include <stdexcept>
 #include <string>
 
+#include "surfscout/plugin_host.hpp"
+#include "surfscout/registry.hpp"
+
 namespace surfscout::cli {
 
 /// Bad input (config, mesh, file, command line): the message names it; exit 2.
 inline constexpr int kExitBadInput = 2;
+/// `surfscout run` failed for another reason (a plugin threw, an internal
+/// error): nothing was written. Not 1, which is a finished run with collisions.
+inline constexpr int kExitRunFailed = 3;
 
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// The default plugin paths (the built-in folder, SURFSCOUT_PLUGIN_PATH)
+/// loaded cleanly, or a RegistryError naming every library that did not: a
+/// config must not quietly get another plugin of the name it asks for.
+inline void requireCleanLoad(const PluginHost& host) {
+  if (host.errors().empty()) return;
+  std::string message =
+      "cannot load the plugin paths (the built-in folder and "
+      "SURFSCOUT_PLUGIN_PATH); fix or remove:";
+  for (const auto& e : host.errors()) message += "\n  " + e.path + ": " + e.reason;
+  throw RegistryError(message);
+}
 
 /// The shortest text of a number as a user typed it (default stream format).
 inline std::string formatNumber(double value) {

@@ -25,6 +25,7 @@
 namespace {
 
 using surfscout::cli::kExitBadInput;
+using surfscout::cli::kExitRunFailed;
 
 using nlohmann::json;
 using surfscout::ParamSpec;
@@ -84,7 +85,7 @@ void printSpecsText(const ParamSpecs& specs, const std::string& indent) {
 
 void reportLoadErrors(const surfscout::PluginHost& host) {
   for (const auto& e : host.errors()) {
-    std::cerr << "warning: plugin library " << e.path << ": " << e.reason << "\n";
+    std::cerr << "error: plugin path " << e.path << ": " << e.reason << "\n";
   }
 }
 
@@ -113,7 +114,7 @@ int cmdPlugins(bool as_json) {
       out["load_errors"].push_back(json{{"path", e.path}, {"reason", e.reason}});
     }
     std::cout << out.dump(2) << "\n";
-    return 0;
+    return host.errors().empty() ? 0 : kExitBadInput;
   }
   for (const auto& interface : surfscout::knownInterfaces()) {
     std::cout << interface << ":\n";
@@ -124,7 +125,8 @@ int cmdPlugins(bool as_json) {
       printSpecsText(info->params, "      ");
     }
   }
-  return 0;
+  // The listing shows what did load; a library that did not is still an error.
+  return host.errors().empty() ? 0 : kExitBadInput;
 }
 
 std::vector<surfscout::Override> parseOverrides(const std::vector<std::string>& sets,
@@ -226,7 +228,7 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) return surfscout::runSweepCommand(sweep_options);
     surfscout::PluginHost host;
     host.loadDefaultPaths();
-    reportLoadErrors(host);
+    surfscout::cli::requireCleanLoad(host);
     const auto schema = surfscout::experimentSchema();
     if (validate->parsed()) {
       const auto config =
@@ -268,9 +270,16 @@ int main(int argc, char** argv) {
   } catch (const surfscout::ResultsFolderError& e) {
     std::cerr << "--out: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const surfscout::PluginFailure& e) {
+    std::cerr << "plugin failure: " << e.what() << "\n";
+    return kExitRunFailed;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return kExitRunFailed;
+  } catch (...) {
+    // A plugin may throw anything; std::terminate would lose the message.
+    std::cerr << "error: an exception that is not a std::exception (thrown by a plugin?)\n";
+    return kExitRunFailed;
   }
   return 0;
 }

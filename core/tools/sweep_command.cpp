@@ -393,6 +393,7 @@ int sweepFile(const SweepOptions& options) {
   const Sweep sweep = loadSweep(options.file);
   PluginHost host;
   host.loadDefaultPaths();
+  cli::requireCleanLoad(host);
   validateSweepConfigs(sweep, host);
   const fs::path out_dir =
       fs::absolute(options.out_dir.empty() ? fs::path("results") / sweep.name : options.out_dir)

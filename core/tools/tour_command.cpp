@@ -19,9 +19,7 @@ int runTourCommand(const std::string& solver, const std::string& file, std::uint
   try {
     PluginHost host;
     host.loadDefaultPaths();
-    for (const auto& e : host.errors()) {
-      std::cerr << "warning: plugin library " << e.path << ": " << e.reason << "\n";
-    }
+    surfscout::cli::requireCleanLoad(host);
     const TsplibInstance instance = readTsplib(file);
     auto tour_solver = host.registry().create<TourSolver>(
         defaultChoice(host.registry(), TourSolver::kInterfaceName, solver));

@@ -13,6 +13,7 @@
 #include "surfscout/interfaces/sampler.hpp"
 #include "surfscout/lifecycle.hpp"
 #include "surfscout/plugin_api.hpp"
+#include "surfscout/sample_request.hpp"
 #include "surfscout/timing.hpp"
 
 namespace surfscout {
@@ -130,6 +131,7 @@ class PatternPlanner final : public Planner {
   std::optional<std::vector<Pose4>> branchTowards(const Pose4& q_curr, const Pose4& target) {
     SampleRequest request{q_curr, context_.box_W, tree_nodes_, 5.0, UnknownPolicy::kBlocked};
     const SampleTree tree = sampler_->grow(request);
+    checkSampleTree(tree, sampler_choice_.type);
     if (tree.status == SampleStatus::kNoSample) return std::nullopt;
     std::size_t best = 0;
     for (std::size_t i = 1; i < tree.nodes.size(); ++i) {

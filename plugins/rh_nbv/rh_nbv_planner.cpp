@@ -12,6 +12,7 @@
 #include "surfscout/interfaces/volumetric_map.hpp"
 #include "surfscout/lifecycle.hpp"
 #include "surfscout/plugin_api.hpp"
+#include "surfscout/sample_request.hpp"
 #include "surfscout/timing.hpp"
 
 namespace surfscout {
@@ -68,6 +69,7 @@ class RhNbvPlanner final : public Planner {
         SampleRequest request{q_curr, context_.box_W, nodes, sampler_budget_s_,
                               UnknownPolicy::kBlocked};
         tree = sampler_->grow(request);
+        checkSampleTree(tree, sampler_choice_.type);
       }
       if (tree.status == SampleStatus::kNoSample) {
         result.status = PlanStatus::kFailed;

@@ -12,6 +12,7 @@
 #include "surfscout/interfaces/surface_model.hpp"
 #include "surfscout/interfaces/volumetric_map.hpp"
 #include "surfscout/registry.hpp"
+#include "surfscout/sample_request.hpp"
 
 namespace surfscout {
 namespace {
@@ -537,6 +538,7 @@ InspectionExplorer::GoalSearch InspectionExplorer::goalInRegion(const Pose4& q_c
   while (true) {
     const SampleTree tree = sampler_->grow(SampleRequest{
         q_curr, gain_region_W, nodes, options_.sampler_budget_s, UnknownPolicy::kBlocked});
+    checkSampleTree(tree, sampler_choice_.type);
     if (tree.status == SampleStatus::kNoSample || tree.nodes.size() < 2) {
       GoalSearch stuck;
       stuck.stuck = true;

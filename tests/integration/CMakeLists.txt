@@ -90,3 +90,13 @@ add_test(NAME sweep.slurm
 set_tests_properties(sweep.slurm PROPERTIES LABELS "integration;slurm" TIMEOUT 600
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE"
                      SKIP_RETURN_CODE 77)
+
+# A plugin author's mistakes: the conformance runner's arguments, a plugin
+# failing during a run (tests/integration/plugin_faults_test.sh).
+foreach(case conformance_args run_failure plugin_path)
+  add_test(NAME plugin_faults.${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_faults_test.sh ${case} $<TARGET_FILE:surfscout>
+                   $<TARGET_FILE:surfscout_conformance_runner> ${SURFSCOUT_TEST_PLUGIN_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(plugin_faults.${case} PROPERTIES LABELS integration TIMEOUT 300)
+endforeach()

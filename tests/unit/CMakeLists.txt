@@ -24,7 +24,8 @@ foreach(src ${SURFSCOUT_UNIT_TESTS})
     SURFSCOUT_PLUGIN_DIR="${SURFSCOUT_PLUGIN_OUTPUT_DIR}"
     SURFSCOUT_TEST_PLUGIN_DIR="${SURFSCOUT_TEST_PLUGIN_DIR}")
   add_dependencies(${name} test_good test_abi_mismatch test_missing_register
-                   test_throwing_register test_duplicate_rrt test_bad_interface)
+                   test_throwing_register test_duplicate_rrt test_bad_interface
+                   test_builtin_clash test_throwing_sampler)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
@@ -33,3 +34,6 @@ endforeach()
 target_sources(eval_command_test PRIVATE ${PROJECT_SOURCE_DIR}/core/tools/eval_command.cpp)
 target_include_directories(eval_command_test PRIVATE ${PROJECT_SOURCE_DIR}/core/tools)
 target_link_libraries(eval_command_test PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The registry tests build plugins from the host tests' minimal sampler.
+target_include_directories(plugin_host_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugins)

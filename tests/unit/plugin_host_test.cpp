@@ -3,10 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+
 #include "surfscout/config.hpp"
 #include "surfscout/interfaces/sampler.hpp"
 #include "surfscout/plugin_api.hpp"
 #include "surfscout/plugin_host.hpp"
+#include "test_sampler.hpp"
 
 namespace surfscout {
 namespace {
@@ -137,6 +141,114 @@ TEST(PluginHost, LoadingTheSameLibraryTwiceIsHarmless) {
 TEST(PluginHost, DefaultPluginDirSitsBesideTheCoreLibrary) {
   EXPECT_EQ(std::filesystem::weakly_canonical(PluginHost::defaultPluginDir()),
             std::filesystem::weakly_canonical(SURFSCOUT_PLUGIN_DIR));
+}
+
+// A plugin author's declaration mistakes fail at registration, where the host
+// names the library, not later as the user's config error.
+std::string declarationError(const std::function<void(ParamSpecs&)>& declare) {
+  try {
+    ParamSpecs specs;
+    declare(specs);
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ParamDeclarations, DefaultsMustKeepTheirOwnRules) {
+  EXPECT_EQ(declarationError([](auto& s) { s.real("step_m", 50, 0.1, 10, "m", ""); }),
+            "parameter 'step_m': default 50 breaks its own rule (expected a finite number in "
+            "[0.1, 10] m)");
+  EXPECT_THAT(declarationError([](auto& s) { s.integer("count", -5, 1, 100, "", ""); }),
+              HasSubstr("parameter 'count': default -5 breaks its own rule"));
+  EXPECT_THAT(declarationError([](auto& s) { s.real("x", std::nan(""), {}, {}, "", ""); }),
+              HasSubstr("default nan breaks its own rule"));
+  EXPECT_THAT(declarationError([](auto& s) {
+                s.text("mode", "bogus", {"a", "b"}, "");
+              }),
+              HasSubstr("default 'bogus' breaks its own rule (expected one of {a, b})"));
+  EXPECT_THAT(declarationError([](auto& s) {
+                s.list("p", {1, 2}, 3, {}, {}, "m", "");
+              }),
+              HasSubstr("default [1, 2] breaks its own rule"));
+  EXPECT_THAT(declarationError([](auto& s) {
+                s.list("p", {1, 20, 3}, 3, 0, 10, "m", "");
+              }),
+              HasSubstr("default [1, 20, 3] breaks its own rule"));
+  EXPECT_EQ(declarationError([](auto& s) { s.real("step_m", 5, 10, 1, "m", ""); }),
+            "parameter 'step_m': min 10 is above max 1");
+  EXPECT_EQ(declarationError([](auto& s) { s.list("box_m", {}, 3, {}, {}, "m", ""); }), "no error");
+}
+
+TEST(ParamDeclarations, NamesAreConfigKeys) {
+  for (const std::string name : {"step size", "a.b", "2fast", ""}) {
+    EXPECT_THAT(declarationError([&](auto& s) { s.boolean(name, true, ""); }),
+                HasSubstr("expected letters, digits and '_'"))
+        << name;
+  }
+  EXPECT_EQ(declarationError([](auto& s) { s.boolean("max_range_m2", true, ""); }), "no error");
+}
+
+std::string registrationError(const std::function<void(Registry&)>& add) {
+  try {
+    Registry registry;
+    add(registry);
+  } catch (const RegistryError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::unique_ptr<Sampler> makeSampler(const ParamSet&) {
+  return std::make_unique<test::RootOnlySampler>();
+}
+
+TEST(Registry, RefusesNamesAndNestedPluginsThatCannotWork) {
+  EXPECT_THAT(registrationError([](Registry& r) {
+                r.add<Sampler>("my sampler.v2", "", ParamSpecs(), makeSampler);
+              }),
+              HasSubstr("sampler plugin name 'my sampler.v2': expected letters, digits and '_'"));
+  EXPECT_THAT(registrationError([](Registry& r) {
+                ParamSpecs specs;
+                specs.plugin("inner", "smapler", "rrt", "");
+                r.add<Sampler>("outer", "", specs, makeSampler);
+              }),
+              HasSubstr("sampler plugin 'outer': parameter 'inner': unknown interface 'smapler'"));
+  EXPECT_THAT(registrationError([](Registry& r) {
+                ParamSpecs specs;
+                specs.plugin("inner", "sampler", "outer", "");
+                r.add<Sampler>("outer", "", specs, makeSampler);
+              }),
+              HasSubstr("parameter 'inner': defaults to the plugin itself"));
+}
+
+TEST(Registry, DefaultsThatNestInACycleAreAnErrorNotARecursion) {
+  Registry registry;
+  ParamSpecs a, b;
+  a.plugin("next", "sampler", "b", "");
+  b.plugin("next", "sampler", "a", "");
+  registry.add<Sampler>("a", "", a, makeSampler);
+  registry.add<Sampler>("b", "", b, makeSampler);
+  try {
+    defaultChoice(registry, "sampler", "a");
+    FAIL() << "expected a RegistryError";
+  } catch (const RegistryError& e) {
+    EXPECT_THAT(e.what(),
+                HasSubstr("nest without end (sampler 'a' -> sampler 'b' -> sampler 'a')"));
+  }
+}
+
+TEST(Registry, AFactoryReturningNullIsNamed) {
+  Registry registry;
+  registry.add<Sampler>("null_sampler", "", ParamSpecs(),
+                        [](const ParamSet&) { return std::unique_ptr<Sampler>(); });
+  try {
+    registry.create<Sampler>(defaultChoice(registry, "sampler", "null_sampler"));
+    FAIL() << "expected a RegistryError";
+  } catch (const RegistryError& e) {
+    EXPECT_THAT(e.what(),
+                HasSubstr("the factory of sampler plugin 'null_sampler' returned no object"));
+  }
 }
 
 }  // namespace

@@ -1,11 +1,12 @@
 // surfscout-conformance: runs the conformance suite of every plugin a library
 // registers (or every plugin on the default paths), e.g.
 //   surfscout-conformance --library build/lib/surfscout/plugins/libmy_plugin.so
-// Other arguments go to GoogleTest (--gtest_filter=...).
+// GoogleTest's own options (--gtest_filter=...) are passed on; any other
+// argument is an error, so that a mistyped --library cannot quietly test the
+// built-in plugins instead.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,14 +14,41 @@
 #include "surfscout/conformance/suites.hpp"
 #include "surfscout/plugin_host.hpp"
 
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr const char* kUsage =
+    "usage: surfscout-conformance [--library PATH]... [--gtest_OPTION...]\n"
+    "  --library PATH  test the plugins this shared library registers (repeatable);\n"
+    "                  without it, every plugin on the default paths\n";
+
+int badInput(const std::string& message) {
+  std::cerr << "surfscout-conformance: " << message << "\n" << kUsage;
+  return kExitBadInput;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   std::vector<std::string> libraries;
   std::vector<char*> gtest_args{argv[0]};
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--library") == 0 && i + 1 < argc) {
+    const std::string arg = argv[i];
+    if (arg == "--library") {
+      if (i + 1 >= argc || std::string(argv[i + 1]).starts_with("--")) {
+        return badInput("--library needs a path");
+      }
       libraries.emplace_back(argv[++i]);
-    } else {
+    } else if (arg.starts_with("--library=")) {
+      libraries.push_back(arg.substr(std::string("--library=").size()));
+      if (libraries.back().empty()) return badInput("--library needs a path");
+    } else if (arg.starts_with("--gtest_")) {
       gtest_args.push_back(argv[i]);
+    } else if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else {
+      return badInput("unknown argument '" + arg + "'");
     }
   }
   // The libraries under test load first; the default paths then provide the
@@ -32,9 +60,25 @@ int main(int argc, char** argv) {
     if (!host.loadLibrary(library)) {
       std::cerr << "surfscout-conformance: cannot load " << library << ": "
                 << host.errors().back().reason << "\n";
-      return 2;
+      return kExitBadInput;
     }
     under_test.push_back(host.loadedLibraries().back());
+  }
+  // `surfscout run` loads the default paths first, so a plugin of a library
+  // under test that a default library also registers would be refused there.
+  if (!under_test.empty()) {
+    surfscout::PluginHost defaults;
+    defaults.loadDefaultPaths();
+    for (const auto* info : host.registry().list()) {
+      const auto* other = defaults.registry().find(info->interface, info->name);
+      if (other != nullptr && other->library != info->library) {
+        std::cerr << "surfscout-conformance: " << info->interface << " plugin '" << info->name
+                  << "' of " << info->library << " is also registered by " << other->library
+                  << " on the default paths; surfscout would refuse this library: rename the "
+                     "plugin\n";
+        return kExitBadInput;
+      }
+    }
   }
   host.loadDefaultPaths();
   for (const auto& e : host.errors()) {
@@ -51,15 +95,21 @@ int main(int argc, char** argv) {
     } else {
       std::cerr << "surfscout-conformance: no suite for interface '"
                 << info->interface << "' (plugin " << info->name << ")\n";
-      return 2;
+      return kExitBadInput;
     }
   }
   if (suites == 0) {
     std::cerr << "surfscout-conformance: no plugins registered, nothing to test\n";
-    return 2;
+    return kExitBadInput;
   }
   int gtest_argc = static_cast<int>(gtest_args.size());
   gtest_args.push_back(nullptr);  // argv[argc] must be null
   testing::InitGoogleTest(&gtest_argc, gtest_args.data());
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  // A --gtest_filter that selects nothing would otherwise pass.
+  if (result == 0 && testing::UnitTest::GetInstance()->test_to_run_count() == 0) {
+    std::cerr << "surfscout-conformance: the filter selected no test\n";
+    return kExitBadInput;
+  }
+  return result;
 }

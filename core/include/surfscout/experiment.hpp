@@ -40,6 +40,15 @@ class ResultsFolderError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A plugin failed during a run, by an exception that is not bad input
+/// (ConfigError, ParamError, SceneError, RobotError, RegistryError pass through
+/// unchanged): the message names the config slot, the plugin and the call,
+/// e.g. "planner 'sbe': plan() threw: ...".
+class PluginFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Checks, without creating anything, that results can be written to `dir`:
 /// it is a writable folder, or its nearest existing ancestor is one, so that a
 /// bad results folder fails before a run, not after it. Throws

@@ -37,8 +37,10 @@ struct PluginInfo {
 class Registry {
  public:
   /// Registers plugin `name` of interface I. Throws RegistryError on an unknown
-  /// interface or an empty or duplicate name (ParamSpecs' builders have already
-  /// thrown ParamError on an ill-formed parameter).
+  /// interface, a name that is not letters, digits and '_', a duplicate name, or
+  /// a nested plugin parameter of an unknown interface or defaulting to the
+  /// plugin itself (ParamSpecs' builders have already thrown ParamError on an
+  /// ill-formed parameter).
   template <class I>
   void add(std::string name, std::string doc, ParamSpecs params,
            std::function<std::unique_ptr<I>(const ParamSet&)> factory) {
@@ -61,12 +63,15 @@ class Registry {
   }
 
   /// Builds plugin `choice.type` of interface I from validated parameters.
-  /// Throws RegistryError naming the known plugins of I when the name is unknown.
+  /// Throws RegistryError naming the known plugins of I when the name is unknown,
+  /// and naming the plugin and its library when its factory returns null.
   template <class I>
   std::unique_ptr<I> create(const PluginChoice& choice) const {
     const Entry& entry = lookup(I::kInterfaceName, choice.type);
     const auto& typed = static_cast<const TypedFactory<I>&>(*entry.factory);
-    return typed.make(*choice.params, *this);
+    auto made = typed.make(*choice.params, *this);
+    if (!made) throwNullFactory(entry.info);
+    return made;
   }
 
   /// nullptr when absent.
@@ -95,6 +100,7 @@ class Registry {
   using Key = std::pair<std::string, std::string>;
 
   void addEntry(PluginInfo info, std::unique_ptr<FactoryBase> factory);
+  [[noreturn]] static void throwNullFactory(const PluginInfo& info);
   const Entry& lookup(const std::string& interface, const std::string& name) const;
 
   std::map<Key, Entry> entries_;

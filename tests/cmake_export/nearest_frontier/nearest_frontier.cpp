@@ -18,6 +18,7 @@
 #include <surfscout/lifecycle.hpp>
 #include <surfscout/plugin_api.hpp>
 #include <surfscout/registry.hpp>
+#include <surfscout/sample_request.hpp>
 #include <surfscout/timing.hpp>
 
 namespace {
@@ -72,6 +73,7 @@ class NearestFrontierPlanner final : public Planner {
       tree = sampler_->grow(SampleRequest{q_curr, context_.box_W, tree_nodes_, sampler_budget_s_,
                                           UnknownPolicy::kBlocked});
     }
+    checkSampleTree(tree, sampler_choice_.type);
     if (tree.status == SampleStatus::kNoSample || tree.nodes.size() < 2) {
       return {PlanStatus::kFailed, {}, "sampler: " + tree.message};
     }

@@ -1,0 +1,37 @@
+#include <stdexcept>
+
+#include "surfscout/plugin_api.hpp"
+#include "test_sampler.hpp"
+
+namespace {
+
+// Samplers with the bugs a plugin may have at run time: grow() throws a
+// std::exception, throws something else, or returns a kOk tree without nodes.
+enum class Fault { kThrowsStd, kThrowsInt, kNoRoot };
+
+class FaultySampler : public surfscout::test::RootOnlySampler {
+ public:
+  explicit FaultySampler(Fault fault) : fault_(fault) {}
+  surfscout::SampleTree grow(const surfscout::SampleRequest&) override {
+    if (fault_ == Fault::kThrowsStd) throw std::runtime_error("probe grow failure");
+    if (fault_ == Fault::kThrowsInt) throw 42;
+    surfscout::SampleTree tree;
+    tree.status = surfscout::SampleStatus::kOk;
+    return tree;
+  }
+
+ private:
+  Fault fault_;
+};
+
+}  // namespace
+
+SURFSCOUT_PLUGIN(registry) {
+  for (const auto& [name, fault] : {std::pair{"test_throwing_sampler", Fault::kThrowsStd},
+                                    std::pair{"test_int_throwing_sampler", Fault::kThrowsInt},
+                                    std::pair{"test_rootless_sampler", Fault::kNoRoot}}) {
+    registry.add<surfscout::Sampler>(
+        name, "a faulty sampler", surfscout::ParamSpecs(),
+        [fault](const surfscout::ParamSet&) { return std::make_unique<FaultySampler>(fault); });
+  }
+}
