@@ -19,9 +19,11 @@
 #include "surfscout/ground_truth.hpp"
 #include "surfscout/interfaces/collision_checker.hpp"
 #include "surfscout/interfaces/planner.hpp"
+#include "surfscout/interfaces/sampler.hpp"
 #include "surfscout/interfaces/sensor.hpp"
 #include "surfscout/interfaces/surface_analyzer.hpp"
 #include "surfscout/interfaces/surface_model.hpp"
+#include "surfscout/interfaces/tour_solver.hpp"
 #include "surfscout/interfaces/volumetric_map.hpp"
 #include "surfscout/plugin_host.hpp"
 #include "surfscout/ply.hpp"
@@ -700,15 +702,49 @@ ParamSpecs experimentSchema() {
   return specs;
 }
 
+namespace {
+
+template <class... Interfaces>
+void createByInterface(const Registry& registry, const std::string& interface,
+                       const PluginChoice& choice) {
+  const bool known =
+      ((interface == Interfaces::kInterfaceName && (registry.create<Interfaces>(choice), true)) ||
+       ...);
+  if (!known) throw RegistryError("no interface '" + interface + "' to construct");
+}
+
+void constructNested(const Registry& registry, const ParamSpecs& specs, const ParamSet& values,
+                     const std::string& path);
+
+// Each plugin the config chooses, nested ones too (a planner's sampler, a
+// solver's base), so that what their constructors check fails here.
+void constructChoice(const Registry& registry, const std::string& interface,
+                     const PluginChoice& choice, const std::string& path) {
+  callPlugin(path + " '" + choice.type + "': construction", [&] {
+    createByInterface<VolumetricMap, Sensor, CollisionChecker, SurfaceModel, SurfaceAnalyzer,
+                      Planner, Sampler, TourSolver>(registry, interface, choice);
+  });
+  if (const PluginInfo* info = registry.find(interface, choice.type)) {
+    constructNested(registry, info->params, *choice.params, path);
+  }
+}
+
+void constructNested(const Registry& registry, const ParamSpecs& specs, const ParamSet& values,
+                     const std::string& path) {
+  for (const ParamSpec& spec : specs.specs()) {
+    const std::string key = path.empty() ? spec.name : path + "." + spec.name;
+    if (spec.type == ParamType::kPlugin) {
+      constructChoice(registry, spec.plugin_interface, values.getPlugin(spec.name), key);
+    } else if (spec.type == ParamType::kSection) {
+      constructNested(registry, *spec.section, values.getSection(spec.name), key);
+    }
+  }
+}
+
+}  // namespace
+
 void constructPlugins(const LoadedConfig& config, const PluginHost& host) {
-  const ParamSet& root = config.root;
-  const Registry& registry = host.registry();
-  registry.create<VolumetricMap>(root.getPlugin("map"));
-  registry.create<Sensor>(root.getPlugin("sensor"));
-  registry.create<CollisionChecker>(root.getPlugin("collision"));
-  registry.create<SurfaceModel>(root.getPlugin("surface"));
-  registry.create<SurfaceAnalyzer>(root.getPlugin("analysis"));
-  registry.create<Planner>(root.getPlugin("planner"));
+  constructNested(host.registry(), experimentSchema(), config.root, "");
 }
 
 void checkResultsFolder(const std::filesystem::path& dir) {

@@ -279,7 +279,7 @@ const ParamSpec* ParamSpecs::find(const std::string& name) const {
 const ParamValue& ParamSet::at(const std::string& name) const {
   auto it = values.find(name);
   if (it == values.end()) {
-    throw ParamError(
+    throw ParamAccessError(
         (owner.empty() ? std::string("<root>") : owner) + ": the code reads parameter '" + name +
         "', which is not declared (a bug in the plugin or the core, not in the config)");
   }
@@ -291,7 +291,7 @@ template <class T>
 const T& get(const ParamValue& value, const std::string& owner, const std::string& name,
              const char* type) {
   if (const T* typed = std::get_if<T>(&value)) return *typed;
-  throw ParamError(
+  throw ParamAccessError(
       owner + "." + name + " is read as " + type +
       ", which is not its declared type (a bug in the plugin or the core, not in the config)");
 }

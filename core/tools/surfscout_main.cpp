@@ -264,6 +264,9 @@ int main(int argc, char** argv) {
   } catch (const surfscout::RegistryError& e) {
     std::cerr << "plugin error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const surfscout::ParamAccessError& e) {
+    std::cerr << "plugin failure: " << e.what() << "\n";
+    return kExitRunFailed;
   } catch (const surfscout::ParamError& e) {
     std::cerr << "config error: " << e.what() << "\n";
     return kExitBadInput;

@@ -51,6 +51,13 @@ YAML
       expect 3 "plugin failure: planner 'rh_nbv': $message" "$bin" run "$work/c.yaml" --out "$work/out_$sampler" --no-progress
       [ ! -e "$work/out_$sampler" ] || fail "$sampler: a failed run wrote $work/out_$sampler"
     done
+    # validate constructs the nested plugins too.
+    sed -i 's/type: test_rootless_sampler/type: test_constructor_throwing_sampler/' "$work/c.yaml"
+    expect 3 "plugin failure: planner.sampler 'test_constructor_throwing_sampler': construction threw: probe constructor failure" \
+      "$bin" validate "$work/c.yaml"
+    sed -i 's/type: test_constructor_throwing_sampler/type: test_undeclared_reading_sampler/' "$work/c.yaml"
+    expect 3 "plugin failure: planner.sampler: the code reads parameter 'stepm', which is not declared" \
+      "$bin" validate "$work/c.yaml"
     ;;
   plugin_path)
     # A library on SURFSCOUT_PLUGIN_PATH that does not load would leave the

@@ -5,13 +5,17 @@
 
 namespace {
 
-// Samplers with the bugs a plugin may have at run time: grow() throws a
-// std::exception, throws something else, or returns a kOk tree without nodes.
-enum class Fault { kThrowsStd, kThrowsInt, kNoRoot };
+// Samplers with the bugs a plugin may have: the factory reads a parameter it
+// did not declare, the constructor throws, grow() throws a std::exception or
+// something else, or returns a kOk tree without nodes.
+enum class Fault { kReadsUndeclared, kThrowsInConstructor, kThrowsStd, kThrowsInt, kNoRoot };
 
 class FaultySampler : public surfscout::test::RootOnlySampler {
  public:
-  explicit FaultySampler(Fault fault) : fault_(fault) {}
+  explicit FaultySampler(Fault fault) : fault_(fault) {
+    if (fault_ == Fault::kThrowsInConstructor)
+      throw std::runtime_error("probe constructor failure");
+  }
   surfscout::SampleTree grow(const surfscout::SampleRequest&) override {
     if (fault_ == Fault::kThrowsStd) throw std::runtime_error("probe grow failure");
     if (fault_ == Fault::kThrowsInt) throw 42;
@@ -27,11 +31,17 @@ class FaultySampler : public surfscout::test::RootOnlySampler {
 }  // namespace
 
 SURFSCOUT_PLUGIN(registry) {
-  for (const auto& [name, fault] : {std::pair{"test_throwing_sampler", Fault::kThrowsStd},
-                                    std::pair{"test_int_throwing_sampler", Fault::kThrowsInt},
-                                    std::pair{"test_rootless_sampler", Fault::kNoRoot}}) {
-    registry.add<surfscout::Sampler>(
-        name, "a faulty sampler", surfscout::ParamSpecs(),
-        [fault](const surfscout::ParamSet&) { return std::make_unique<FaultySampler>(fault); });
+  for (const auto& [name, fault] :
+       {std::pair{"test_undeclared_reading_sampler", Fault::kReadsUndeclared},
+        std::pair{"test_constructor_throwing_sampler", Fault::kThrowsInConstructor},
+        std::pair{"test_throwing_sampler", Fault::kThrowsStd},
+        std::pair{"test_int_throwing_sampler", Fault::kThrowsInt},
+        std::pair{"test_rootless_sampler", Fault::kNoRoot}}) {
+    registry.add<surfscout::Sampler>(name, "a faulty sampler", surfscout::ParamSpecs(),
+                                     [fault](const surfscout::ParamSet& params) {
+                                       if (fault == Fault::kReadsUndeclared)
+                                         params.getDouble("stepm");
+                                       return std::make_unique<FaultySampler>(fault);
+                                     });
   }
 }

@@ -67,9 +67,11 @@ RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options);
 
 /// Constructs every plugin the config chooses (map, sensor, collision,
-/// surface, analysis, planner) without setting any up, so that rules across a
-/// plugin's parameters, which its constructor checks (ParamError), fail at
-/// `surfscout validate` and before a run starts rather than midway.
+/// surface, analysis, planner, and the plugins nested in their parameters)
+/// without setting any up, so that rules across a plugin's parameters, which
+/// its constructor checks (ParamError), fail at `surfscout validate` and before
+/// a run starts rather than midway. Other exceptions become a PluginFailure
+/// naming the config path and the plugin.
 void constructPlugins(const LoadedConfig& config, const PluginHost& host);
 
 /// What `surfscout validate` and a sweep check before anything runs:

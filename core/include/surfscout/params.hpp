@@ -102,6 +102,13 @@ class ParamError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A ParamSet read by a name it does not hold, or as another type: a bug in
+/// the code reading it (a plugin, the core), never in the config.
+class ParamAccessError : public ParamError {
+ public:
+  using ParamError::ParamError;
+};
+
 /// Resolved, validated parameter values of one plugin or config section.
 struct ParamSet {
   std::string owner;  // YAML path, e.g. "planner.sampler", for error messages
