@@ -466,7 +466,7 @@ LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file, const 
   config.root = validator.validateMap(root, schema, "", false);
   // The whole-tree pass checks plugin_paths a second time.
   for (const Diagnostic& d : validator.diagnostics()) {
-    if (!d.path.starts_with("plugin_paths")) early.push_back(d);
+    if (d.path != "plugin_paths" && !d.path.starts_with("plugin_paths[")) early.push_back(d);
   }
   if (!early.empty()) throw ConfigError(std::move(early));
   return config;

@@ -38,10 +38,11 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 /// Runs one call into a plugin; an exception that is not bad input becomes a
-/// PluginFailure naming `call` ("planner 'sbe': plan()"), since a bare
-/// what() does not say which of seven plugins failed.
-template <class F>
-decltype(auto) callPlugin(const std::string& call, F&& f) {
+/// PluginFailure naming the call, `name()` ("planner 'sbe': plan()"), since a
+/// bare what() does not say which of seven plugins failed. The name is built
+/// only then: some of these calls run on every motion step.
+template <class Name, class F>
+decltype(auto) callPlugin(Name&& name, F&& f) {
   try {
     return f();
   } catch (const ConfigError&) {
@@ -57,9 +58,9 @@ decltype(auto) callPlugin(const std::string& call, F&& f) {
   } catch (const PluginFailure&) {
     throw;
   } catch (const std::exception& e) {
-    throw PluginFailure(call + " threw: " + e.what());
+    throw PluginFailure(name() + " threw: " + e.what());
   } catch (...) {
-    throw PluginFailure(call + " threw an exception that is not a std::exception");
+    throw PluginFailure(name() + " threw an exception that is not a std::exception");
   }
 }
 
@@ -103,6 +104,14 @@ std::string formatDuration(double s) {
 
 /// The simulated flight: kinematics, sensing, mapping, collision audit, metrics.
 class Mission {
+  /// callPlugin for the plugin of config slot `key` ("planner 'sbe': plan()").
+  template <class F>
+  decltype(auto) guard(const char* key, const char* call, F&& f) const {
+    return callPlugin(
+        [&] { return std::string(key) + " '" + config_.root.getPlugin(key).type + "': " + call; },
+        std::forward<F>(f));
+  }
+
  public:
   Mission(const LoadedConfig& config, const PluginHost& host, const RunOptions& options)
       : config_(config), registry_(host.registry()), options_(options) {
@@ -151,7 +160,7 @@ class Mission {
       PlanResult plan;
       {
         ScopedCpuTimer timer(cpu_s_, "planning");
-        plan = callPlugin(slot("planner", "plan()"), [&] { return planner_->plan(q_); });
+        plan = guard("planner", "plan()", [&] { return planner_->plan(q_); });
       }
       ++plan_calls_;
       // Every decision goes to log.txt (not the terminal): what a planner
@@ -205,22 +214,23 @@ class Mission {
         scene_.cleanup.duplicate_removed, scene_.box_W.min.x(), scene_.box_W.min.y(),
         scene_.box_W.min.z(), scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z());
     robot_ = loadRobot(root.getSection("robot"));
-    callPlugin(slot("map", "construction and setup()"), [&] {
+    guard("map", "construction and setup()", [&] {
       map_ = registry_.create<VolumetricMap>(root.getPlugin("map"));
       map_->setup(scene_.box_W);
     });
-    callPlugin(slot("sensor", "construction and setup()"), [&] {
+    guard("sensor", "construction and setup()", [&] {
       sensor_ = registry_.create<Sensor>(root.getPlugin("sensor"));
       sensor_->setup(scene_, rng.derive("sensor"));
+      sensor_model_ = sensor_->model();
+      frame_period_s_ = 1.0 / sensor_->rateHz();
     });
     // The sensor plugin knows its optics; where it sits on the robot is the URDF's.
-    sensor_model_ = sensor_->model();
     sensor_model_.T_B_C = robot_.T_B_C;
-    callPlugin(slot("surface", "construction and setup()"), [&] {
+    guard("surface", "construction and setup()", [&] {
       surface_ = registry_.create<SurfaceModel>(root.getPlugin("surface"));
       surface_->setup(scene_.box_W);
     });
-    callPlugin(slot("collision", "construction and setup()"), [&] {
+    guard("collision", "construction and setup()", [&] {
       checker_ = registry_.create<CollisionChecker>(root.getPlugin("collision"));
       checker_->setup(robot_, *map_);
     });
@@ -265,12 +275,11 @@ class Mission {
     context.robot = robot_;
     context.box_W = scene_.box_W;
     context.rng = rng.derive("planner");
-    callPlugin(slot("planner", "construction and setup()"), [&] {
+    guard("planner", "construction and setup()", [&] {
       planner_ = registry_.create<Planner>(root.getPlugin("planner"));
       planner_->setup(context);
     });
     q_ = scene_.start;
-    frame_period_s_ = 1.0 / sensor_->rateHz();
     record();
   }
 
@@ -296,7 +305,7 @@ class Mission {
         }
       }
     }
-    map_->markFree(cube);
+    guard("map", "markFree()", [&] { map_->markFree(cube); });
   }
 
   void capture() {
@@ -304,16 +313,15 @@ class Mission {
     DepthImage frame;
     {
       ScopedCpuTimer timer(cpu_s_, "sensor");
-      frame =
-          callPlugin(slot("sensor", "capture()"), [&] { return sensor_->capture(T_W_C, time_s_); });
+      frame = guard("sensor", "capture()", [&] { return sensor_->capture(T_W_C, time_s_); });
     }
     {
       ScopedCpuTimer timer(cpu_s_, "mapping");
-      callPlugin(slot("map", "integrate()"), [&] { map_->integrate(frame); });
+      guard("map", "integrate()", [&] { map_->integrate(frame); });
     }
     {
       ScopedCpuTimer timer(cpu_s_, "surface_model");
-      callPlugin(slot("surface", "integrate()"), [&] { surface_->integrate(frame); });
+      guard("surface", "integrate()", [&] { surface_->integrate(frame); });
     }
     ++frames_;
     since_frame_s_ = 0;
@@ -392,7 +400,8 @@ class Mission {
 
   bool poseFree(const Pose4& q) {
     ScopedCpuTimer timer(cpu_s_, "collision_checks");
-    return checker_->isFree(q, UnknownPolicy::kBlocked);
+    return guard("collision", "isFree()",
+                 [&] { return checker_->isFree(q, UnknownPolicy::kBlocked); });
   }
 
   /// A newly seen obstacle can end up inside the safety margin around the
@@ -439,7 +448,8 @@ class Mission {
 
   bool segmentFree(const Pose4& a, const Pose4& b) {
     ScopedCpuTimer timer(cpu_s_, "collision_checks");
-    return checker_->isSegmentFree(a, b, UnknownPolicy::kBlocked);
+    return guard("collision", "isSegmentFree()",
+                 [&] { return checker_->isSegmentFree(a, b, UnknownPolicy::kBlocked); });
   }
 
   bool execute(const std::vector<Pose4>& waypoints, double max_time_s) {
@@ -465,7 +475,7 @@ class Mission {
   void addCoveragePoint() {
     ScopedCpuTimer timer(cpu_s_, "metrics");
     reconstruction_ =
-        callPlugin(slot("surface", "extract()"), [&] { return surface_->extract(scene_.box_W); });
+        guard("surface", "extract()", [&] { return surface_->extract(scene_.box_W); });
     coverage_ = evaluateCoverage(surface_gt_, reconstruction_,
                                  config_.root.getSection("run").getDouble("coverage_threshold_m"));
     coverage_curve_.push_back(json{{"t_s", time_s_},
@@ -477,8 +487,10 @@ class Mission {
 
   void measureExplored() {
     ScopedCpuTimer timer(cpu_s_, "metrics");
-    const std::size_t mapped = countMappedFree(
-        free_gt_, [this](const Vec3& p_W) { return map_->state(p_W) == CellState::kFree; });
+    const std::size_t mapped = guard("map", "state()", [&] {
+      return countMappedFree(
+          free_gt_, [this](const Vec3& p_W) { return map_->state(p_W) == CellState::kFree; });
+    });
     explored_fraction_ =
         free_gt_.free_count ? static_cast<double>(mapped) / static_cast<double>(free_gt_.free_count)
                             : 1.0;
@@ -521,11 +533,6 @@ class Mission {
     }
   }
 
-  /// "planner 'sbe': plan()": what callPlugin names.
-  std::string slot(const char* key, const char* call) const {
-    return std::string(key) + " '" + config_.root.getPlugin(key).type + "': " + call;
-  }
-
   void terminate(std::string by, std::string message) {
     terminated_by_ = std::move(by);
     termination_message_ = std::move(message);
@@ -536,7 +543,7 @@ class Mission {
     SurfaceAnalysis analysis;
     {
       ScopedCpuTimer timer(cpu_s_, "analysis");
-      analysis = callPlugin(slot("analysis", "analyze()"), [&] {
+      analysis = guard("analysis", "construction, setup() and analyze()", [&] {
         auto analyzer = registry_.create<SurfaceAnalyzer>(config_.root.getPlugin("analysis"));
         analyzer->setup();
         return analyzer->analyze(reconstruction_, scene_.box_W, surface_->resolution());
@@ -577,10 +584,12 @@ class Mission {
     metrics["frames"] = frames_;
     metrics["planner_calls"] = plan_calls_;
     json cpu = cpu_s_;
-    for (const auto& [module, seconds] : planner_->moduleCpuTimes())
+    for (const auto& [module, seconds] :
+         guard("planner", "moduleCpuTimes()", [&] { return planner_->moduleCpuTimes(); }))
       cpu["planner." + module] = seconds;
     metrics["cpu_time_s"] = cpu;
-    metrics["planner_statistics"] = planner_->statistics();
+    metrics["planner_statistics"] =
+        guard("planner", "statistics()", [&] { return planner_->statistics(); });
     metrics["seed"] = seed_;
     metrics["git_revision"] = gitRevision();
     metrics["version"] = versionString();
@@ -615,7 +624,7 @@ class Mission {
       writeFileAtomically(dir / "config.yaml", options_.config_text);
     if (config_.root.getSection("run").getBool("save_octomap")) {
       const fs::path tmp = dir / ".octomap.bt.tmp";
-      map_->save(tmp);
+      guard("map", "save()", [&] { map_->save(tmp); });
       fs::rename(tmp, dir / "octomap.bt");
     } else {
       fs::remove(dir / "octomap.bt");
@@ -720,10 +729,12 @@ void constructNested(const Registry& registry, const ParamSpecs& specs, const Pa
 // solver's base), so that what their constructors check fails here.
 void constructChoice(const Registry& registry, const std::string& interface,
                      const PluginChoice& choice, const std::string& path) {
-  callPlugin(path + " '" + choice.type + "': construction", [&] {
-    createByInterface<VolumetricMap, Sensor, CollisionChecker, SurfaceModel, SurfaceAnalyzer,
-                      Planner, Sampler, TourSolver>(registry, interface, choice);
-  });
+  callPlugin([&] { return path + " '" + choice.type + "': construction"; },
+             [&] {
+               createByInterface<VolumetricMap, Sensor, CollisionChecker, SurfaceModel,
+                                 SurfaceAnalyzer, Planner, Sampler, TourSolver>(registry, interface,
+                                                                                choice);
+             });
   if (const PluginInfo* info = registry.find(interface, choice.type)) {
     constructNested(registry, info->params, *choice.params, path);
   }

@@ -88,11 +88,9 @@ std::string ParamSpec::rule() const {
   return "";
 }
 
-namespace {
-
 // A config key and a --set path segment: a dot would split it, a space or a
 // leading digit would not survive YAML unquoted.
-bool isParameterName(const std::string& name) {
+bool isIdentifier(const std::string& name) {
   if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) {
     return false;
   }
@@ -100,6 +98,8 @@ bool isParameterName(const std::string& name) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   });
 }
+
+namespace {
 
 bool inRange(const ParamSpec& spec, double x) {
   return std::isfinite(x) && !(spec.min && x < *spec.min) && !(spec.max && x > *spec.max);
@@ -141,9 +141,11 @@ void checkDeclaration(const ParamSpec& spec) {
       break;
     }
     case ParamType::kDoubleList: {
-      // An empty default means "not given" (the owner then requires or derives it).
+      // A sized list with an empty default would be written as [] into
+      // config.resolved.yaml, which then fails to load: a list that may be left
+      // out has size 0 and its owner checks the length (as scene.box_min_m).
       const auto& list = std::get<std::vector<double>>(value);
-      const bool size_ok = list.empty() || spec.list_size == 0 || list.size() == spec.list_size;
+      const bool size_ok = spec.list_size == 0 || list.size() == spec.list_size;
       if (!size_ok ||
           !std::all_of(list.begin(), list.end(), [&](double x) { return inRange(spec, x); })) {
         std::string shown;
@@ -165,7 +167,7 @@ void checkDeclaration(const ParamSpec& spec) {
 ParamSpecs& ParamSpecs::add(ParamSpec spec) {
   if (find(spec.name)) throw ParamError("parameter '" + spec.name + "' declared twice");
   if (spec.name == "type") throw ParamError("parameter name 'type' is reserved");
-  if (!isParameterName(spec.name)) {
+  if (!isIdentifier(spec.name)) {
     throw ParamError("parameter name '" + spec.name +
                      "': expected letters, digits and '_', not starting with a digit");
   }

@@ -88,6 +88,10 @@ void PluginHost::loadDirectory(const std::filesystem::path& dir) {
       skipped.push_back(name);
     }
   }
+  if (ec) {
+    errors_.push_back(LoadError{dir.string(), "cannot list the folder: " + ec.message()});
+    return;
+  }
   // A folder named as a plugin path that yields nothing is a mistake the user
   // would otherwise only meet as "unknown plugin".
   if (libraries.empty()) {

@@ -1,7 +1,6 @@
 #include "surfscout/registry.hpp"
 
 #include <algorithm>
-#include <cctype>
 
 namespace surfscout {
 
@@ -58,10 +57,7 @@ void Registry::addEntry(PluginInfo info, std::unique_ptr<FactoryBase> factory) {
   }
   if (info.name.empty()) throw RegistryError("a " + info.interface + " plugin has an empty name");
   // The name is written as `type:` in YAML and in folder names of sweeps.
-  if (std::isdigit(static_cast<unsigned char>(info.name[0])) ||
-      !std::all_of(info.name.begin(), info.name.end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-      })) {
+  if (!isIdentifier(info.name)) {
     throw RegistryError(info.interface + " plugin name '" + info.name +
                         "': expected letters, digits and '_', not starting with a digit");
   }

@@ -14,14 +14,18 @@ std::optional<std::string> sampleRequestRejection(const SampleRequest& request,
 }
 
 void checkSampleTree(const SampleTree& tree, const std::string& sampler) {
-  if (tree.status != SampleStatus::kOk) return;
+  // A kTimeout tree is partial, yet planners walk it as they walk a kOk one.
+  if (tree.status == SampleStatus::kNoSample) return;
   const auto fail = [&sampler](const std::string& what) {
     throw std::logic_error("sampler '" + sampler +
                            "' returned a tree that breaks the Sampler "
                            "contract: " +
                            what);
   };
-  if (tree.nodes.empty()) fail("status kOk without nodes (node 0 must be the root)");
+  if (tree.nodes.empty()) {
+    fail(std::string("status ") + toString(tree.status) +
+         " without nodes (node 0 must be the root)");
+  }
   if (tree.nodes[0].parent != -1)
     fail("node 0 has parent " + std::to_string(tree.nodes[0].parent) + ", not -1");
   for (std::size_t i = 1; i < tree.nodes.size(); ++i) {

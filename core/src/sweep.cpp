@@ -582,6 +582,10 @@ void validateSweepConfigs(const Sweep& sweep, PluginHost& host) {
         }
         diagnostics.push_back(std::move(d));
       }
+    } catch (const PluginFailure&) {
+      throw;  // a plugin's bug, not the sweep's input: `surfscout` exits 3
+    } catch (const ParamAccessError&) {
+      throw;
     } catch (const std::exception& e) {
       // Scene, robot, plugin and cross-parameter errors name their key in the text.
       const std::string sets = run.sets.empty() ? "" : " with " + setsJson(run.sets).dump();

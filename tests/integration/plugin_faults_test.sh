@@ -40,7 +40,8 @@ case "$case_name" in
   run_failure)
     for entry in "test_throwing_sampler|plan() threw: probe grow failure" \
                  "test_int_throwing_sampler|plan() threw an exception that is not a std::exception" \
-                 "test_rootless_sampler|plan() threw: sampler 'test_rootless_sampler' returned a tree that breaks the Sampler contract: status kOk without nodes"; do
+                 "test_rootless_sampler|plan() threw: sampler 'test_rootless_sampler' returned a tree that breaks the Sampler contract: status ok without nodes" \
+                 "test_rootless_timeout_sampler|plan() threw: sampler 'test_rootless_timeout_sampler' returned a tree that breaks the Sampler contract: status timeout without nodes"; do
       sampler=${entry%%|*} message=${entry#*|}
       cat > "$work/c.yaml" <<YAML
 plugin_paths: [$plugins/libtest_throwing_sampler.so]
@@ -52,7 +53,7 @@ YAML
       [ ! -e "$work/out_$sampler" ] || fail "$sampler: a failed run wrote $work/out_$sampler"
     done
     # validate constructs the nested plugins too.
-    sed -i 's/type: test_rootless_sampler/type: test_constructor_throwing_sampler/' "$work/c.yaml"
+    sed -i 's/type: test_rootless_timeout_sampler/type: test_constructor_throwing_sampler/' "$work/c.yaml"
     expect 3 "plugin failure: planner.sampler 'test_constructor_throwing_sampler': construction threw: probe constructor failure" \
       "$bin" validate "$work/c.yaml"
     sed -i 's/type: test_constructor_throwing_sampler/type: test_undeclared_reading_sampler/' "$work/c.yaml"

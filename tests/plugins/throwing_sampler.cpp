@@ -7,8 +7,15 @@ namespace {
 
 // Samplers with the bugs a plugin may have: the factory reads a parameter it
 // did not declare, the constructor throws, grow() throws a std::exception or
-// something else, or returns a kOk tree without nodes.
-enum class Fault { kReadsUndeclared, kThrowsInConstructor, kThrowsStd, kThrowsInt, kNoRoot };
+// something else, or returns a kOk or a kTimeout tree without nodes.
+enum class Fault {
+  kReadsUndeclared,
+  kThrowsInConstructor,
+  kThrowsStd,
+  kThrowsInt,
+  kNoRoot,
+  kNoRootTimeout
+};
 
 class FaultySampler : public surfscout::test::RootOnlySampler {
  public:
@@ -20,7 +27,8 @@ class FaultySampler : public surfscout::test::RootOnlySampler {
     if (fault_ == Fault::kThrowsStd) throw std::runtime_error("probe grow failure");
     if (fault_ == Fault::kThrowsInt) throw 42;
     surfscout::SampleTree tree;
-    tree.status = surfscout::SampleStatus::kOk;
+    tree.status =
+        fault_ == Fault::kNoRoot ? surfscout::SampleStatus::kOk : surfscout::SampleStatus::kTimeout;
     return tree;
   }
 
@@ -36,7 +44,8 @@ SURFSCOUT_PLUGIN(registry) {
         std::pair{"test_constructor_throwing_sampler", Fault::kThrowsInConstructor},
         std::pair{"test_throwing_sampler", Fault::kThrowsStd},
         std::pair{"test_int_throwing_sampler", Fault::kThrowsInt},
-        std::pair{"test_rootless_sampler", Fault::kNoRoot}}) {
+        std::pair{"test_rootless_sampler", Fault::kNoRoot},
+        std::pair{"test_rootless_timeout_sampler", Fault::kNoRootTimeout}}) {
     registry.add<surfscout::Sampler>(name, "a faulty sampler", surfscout::ParamSpecs(),
                                      [fault](const surfscout::ParamSet& params) {
                                        if (fault == Fault::kReadsUndeclared)

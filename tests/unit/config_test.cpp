@@ -265,6 +265,20 @@ TEST_F(ConfigTest, PluginPathsThatIsNotAListIsReportedOnce) {
   EXPECT_THAT(d.rule, HasSubstr("expected a list of strings"));
 }
 
+TEST_F(ConfigTest, DefaultsThatNestInACycleAreReportedNotRecursed) {
+  const auto d = only("plugin_paths: [" + kTestPlugins + "/libtest_default_cycle.so]\n" + kValid +
+                      "sampler: {type: cycle_a}\n");
+  EXPECT_THAT(d.rule, HasSubstr("the defaults nest without end (sampler 'cycle_b' -> sampler "
+                                "'cycle_a' -> sampler 'cycle_b'); give sampler.next.next.next "
+                                "explicitly"));
+}
+
+TEST_F(ConfigTest, AKeyThatOnlyBeginsLikePluginPathsIsUnknown) {
+  const auto d = only(std::string("plugin_paths_extra: [a]\n") + kValid);
+  EXPECT_EQ(d.path, "plugin_paths_extra");
+  EXPECT_THAT(d.rule, HasSubstr("unknown key"));
+}
+
 TEST_F(ConfigTest, SetIntoAScalarIsRejected) {
   const auto d = only(std::string("seed: 1\n") + kValid, {parseOverride("seed.x=1")});
   EXPECT_THAT(d.rule, HasSubstr("not a map"));

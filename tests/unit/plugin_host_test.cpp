@@ -177,7 +177,9 @@ TEST(ParamDeclarations, DefaultsMustKeepTheirOwnRules) {
               HasSubstr("default [1, 20, 3] breaks its own rule"));
   EXPECT_EQ(declarationError([](auto& s) { s.real("step_m", 5, 10, 1, "m", ""); }),
             "parameter 'step_m': min 10 is above max 1");
-  EXPECT_EQ(declarationError([](auto& s) { s.list("box_m", {}, 3, {}, {}, "m", ""); }), "no error");
+  EXPECT_THAT(declarationError([](auto& s) { s.list("box_m", {}, 3, {}, {}, "m", ""); }),
+              HasSubstr("default [] breaks its own rule (expected a list of 3 finite numbers m)"));
+  EXPECT_EQ(declarationError([](auto& s) { s.list("box_m", {}, 0, {}, {}, "m", ""); }), "no error");
 }
 
 TEST(ParamDeclarations, NamesAreConfigKeys) {

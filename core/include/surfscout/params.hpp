@@ -33,6 +33,10 @@ enum class ParamType {
 
 const char* toString(ParamType type);
 
+/// Letters, digits and '_', not starting with a digit: what plugin and
+/// parameter names must be (YAML keys, --set path segments, folder names).
+bool isIdentifier(const std::string& name);
+
 struct ParamSet;
 class ParamSpecs;
 

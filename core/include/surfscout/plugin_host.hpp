@@ -24,7 +24,8 @@ class PluginHost {
  public:
   /// Loads one library; returns false and records a LoadError on failure.
   bool loadLibrary(const std::filesystem::path& path);
-  /// Loads every lib*.so in `dir` in name order. A missing folder is a LoadError.
+  /// Loads every lib*.so in `dir` in name order. A missing or unreadable
+  /// folder, or one without any lib*.so, is a LoadError.
   void loadDirectory(const std::filesystem::path& dir);
   /// The build's (or installation's) plugin folder, then each folder of
   /// SURFSCOUT_PLUGIN_PATH (colon-separated).

@@ -56,6 +56,8 @@ class Registry {
   template <class I>
   void add(std::string name, std::string doc, ParamSpecs params,
            std::function<std::unique_ptr<I>(const ParamSet&, const Registry&)> factory) {
+    if (!factory)
+      throw RegistryError(std::string(I::kInterfaceName) + " plugin '" + name + "': no factory");
     auto typed = std::make_unique<TypedFactory<I>>();
     typed->make = std::move(factory);
     addEntry(PluginInfo{I::kInterfaceName, std::move(name), std::move(doc), std::move(params), ""},

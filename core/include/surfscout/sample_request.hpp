@@ -18,10 +18,10 @@ std::optional<std::string> sampleRequestRejection(const SampleRequest& request,
                                                   const CollisionChecker& checker);
 
 /// The shape every planner relies on, checked on what a sampler returned: a
-/// kOk tree has its root at node 0 (parent -1) and every other node's parent
-/// before it. Throws std::logic_error naming `sampler` (the plugin's type) when
-/// it does not hold, so that a broken sampler fails the run with a message
-/// instead of an out-of-range read or an endless walk up the tree.
+/// tree that is not kNoSample (kOk, or a partial kTimeout one) has its root at
+/// node 0 (parent -1) and every other node's parent before it. Throws std::logic_error naming
+/// `sampler` (the plugin's type) when it does not hold, so that a broken sampler fails the run with
+/// a message instead of an out-of-range read or an endless walk up the tree.
 void checkSampleTree(const SampleTree& tree, const std::string& sampler);
 
 }  // namespace surfscout
