@@ -1,10 +1,13 @@
 #pragma once
 // What every surfscout subcommand shares: the exit code of bad input, the
 // error type for it, and how numbers appear in messages.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -24,6 +27,25 @@ class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// host.loadDefaultPaths() with the process's stdout sent to stderr: a plugin
+/// that prints while it registers must not corrupt what a command writes to
+/// stdout as JSON (`plugins --json`, `tour`).
+inline void loadDefaultPathsOffStdout(PluginHost& host) {
+  std::fflush(stdout);
+  std::cout.flush();
+  const int saved = ::dup(STDOUT_FILENO);
+  if (saved < 0 || ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) {
+    if (saved >= 0) ::close(saved);
+    host.loadDefaultPaths();
+    return;
+  }
+  host.loadDefaultPaths();
+  std::fflush(stdout);
+  std::cout.flush();
+  ::dup2(saved, STDOUT_FILENO);
+  ::close(saved);
+}
 
 /// The default plugin paths (the built-in folder, SURFSCOUT_PLUGIN_PATH)
 /// loaded cleanly, or a RegistryError naming every library that did not: a

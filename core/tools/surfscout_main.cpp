@@ -91,7 +91,7 @@ void reportLoadErrors(const surfscout::PluginHost& host) {
 
 int cmdPlugins(bool as_json) {
   surfscout::PluginHost host;
-  host.loadDefaultPaths();
+  surfscout::cli::loadDefaultPathsOffStdout(host);
   reportLoadErrors(host);
   if (as_json) {
     json out;

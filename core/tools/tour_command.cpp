@@ -18,7 +18,7 @@ int runTourCommand(const std::string& solver, const std::string& file, std::uint
   using surfscout::cli::kExitBadInput;
   try {
     PluginHost host;
-    host.loadDefaultPaths();
+    surfscout::cli::loadDefaultPathsOffStdout(host);
     surfscout::cli::requireCleanLoad(host);
     const TsplibInstance instance = readTsplib(file);
     auto tour_solver = host.registry().create<TourSolver>(

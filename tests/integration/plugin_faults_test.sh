@@ -77,6 +77,15 @@ YAML
     SURFSCOUT_PLUGIN_PATH=$work/noprefix expect 2 "not loaded, as the name does not match: myplugin.so" \
       "$bin" validate "$config"
     expect 0 "OK" "$bin" validate "$config"
+    # A plugin printing while it registers does not corrupt the JSON on stdout.
+    mkdir -p "$work/printing"
+    cp "$plugins/libtest_printing_register.so" "$work/printing/"
+    SURFSCOUT_PLUGIN_PATH=$work/printing "$bin" plugins --json > "$work/p.json" 2> "$work/p.err" \
+      || fail "plugins --json with a printing plugin exited non-zero"
+    python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert any(p["name"] == "test_printing_sampler" for p in d["interfaces"]["sampler"])' "$work/p.json" \
+      || { head -c 300 "$work/p.json"; fail "plugins --json is not JSON listing the printing plugin"; }
+    grep -q "printf while registering" "$work/p.err" || fail "the plugin's output is lost"
+    grep -q "std::cout while registering" "$work/p.err" || fail "the plugin's std::cout output is lost"
     ;;
   *) fail "unknown case $case_name" ;;
 esac

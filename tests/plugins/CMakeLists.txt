@@ -3,7 +3,7 @@
 # must stay out of the plugin folder and out of the conformance runs.
 set(SURFSCOUT_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/test_plugins PARENT_SCOPE)
 foreach(name good abi_mismatch missing_register throwing_register duplicate_rrt bad_interface
-             builtin_clash throwing_sampler default_cycle)
+             builtin_clash throwing_sampler default_cycle printing_register)
   add_library(test_${name} MODULE ${name}.cpp)
   target_link_libraries(test_${name} PRIVATE surfscout_core)
   target_compile_options(test_${name} PRIVATE ${SURFSCOUT_WARNINGS})

@@ -25,7 +25,8 @@ foreach(src ${SURFSCOUT_UNIT_TESTS})
     SURFSCOUT_TEST_PLUGIN_DIR="${SURFSCOUT_TEST_PLUGIN_DIR}")
   add_dependencies(${name} test_good test_abi_mismatch test_missing_register
                    test_throwing_register test_duplicate_rrt test_bad_interface
-                   test_builtin_clash test_throwing_sampler test_default_cycle)
+                   test_builtin_clash test_throwing_sampler test_default_cycle
+                   test_printing_register)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <iterator>
 
 #include "surfscout/config.hpp"
 #include "surfscout/conformance/checker_double.hpp"
 #include "surfscout/conformance/suites.hpp"
 #include "surfscout/interfaces/sampler.hpp"
 #include "surfscout/lifecycle.hpp"
+#include "surfscout/sample_request.hpp"
 
 namespace surfscout::conformance {
 namespace {
@@ -121,6 +123,36 @@ class EmptyRegionSaysNoSample : public SamplerSuite {
   }
 };
 
+// Planners call grow() again and again on one instance, with new roots and
+// regions and after a kNoSample.
+class GrowsAgainOnOneInstance : public SamplerSuite {
+ public:
+  using SamplerSuite::SamplerSuite;
+  void TestBody() override {
+    PredicateChecker checker(kBox, outsidePillar);
+    auto sampler = make(checker, 3);
+    const Aabb empty{Vec3(1, 1, 1), Vec3(0, 0, 0)};
+    const Aabb regions[] = {kBox, empty, Aabb{Vec3(-4, -4, 0.5), Vec3(0, 0, 3)}, kBox};
+    for (std::size_t round = 0; round < std::size(regions); ++round) {
+      const Aabb& region = regions[round];
+      SampleRequest req = request(region, 30);
+      if (round == 3) req.root.p_W = Vec3(3, 3, 2);
+      const SampleTree tree = sampler->grow(req);
+      if (region.empty()) {
+        EXPECT_EQ(tree.status, SampleStatus::kNoSample) << "round " << round;
+        continue;
+      }
+      ASSERT_EQ(tree.status, SampleStatus::kOk) << "round " << round << ": " << tree.message;
+      EXPECT_NO_THROW(checkSampleTree(tree, name_)) << "round " << round;
+      ASSERT_FALSE(tree.nodes.empty());
+      EXPECT_TRUE(tree.nodes[0].q.p_W.isApprox(req.root.p_W)) << "round " << round;
+      for (const TreeNode& node : tree.nodes) {
+        EXPECT_TRUE(region.contains(node.q.p_W)) << "round " << round;
+      }
+    }
+  }
+};
+
 class GrowBeforeSetupThrows : public SamplerSuite {
  public:
   using SamplerSuite::SamplerSuite;
@@ -145,6 +177,7 @@ void registerSamplerSuite(const Registry& registry, const PluginInfo& info) {
   add<BlockedRegionSaysNoSample>(registry, info.name, "BlockedRegionSaysNoSample");
   add<BlockedRootSaysNoSample>(registry, info.name, "BlockedRootSaysNoSample");
   add<EmptyRegionSaysNoSample>(registry, info.name, "EmptyRegionSaysNoSample");
+  add<GrowsAgainOnOneInstance>(registry, info.name, "GrowsAgainOnOneInstance");
   add<GrowBeforeSetupThrows>(registry, info.name, "GrowBeforeSetupThrows");
 }
 

@@ -6,9 +6,23 @@
 // function for each plugin it registered, then runs the tests. Suites build the
 // plugin under test with its default parameters and check contracts, not speed.
 
+#include <ostream>
 #include <string>
 
+#include "surfscout/interfaces/planner.hpp"
+#include "surfscout/interfaces/sampler.hpp"
+#include "surfscout/interfaces/tour_solver.hpp"
 #include "surfscout/registry.hpp"
+
+namespace surfscout {
+
+// GoogleTest finds these by argument-dependent lookup: a failed status check
+// then prints "no_sample", not "4-byte object <01-00 00-00>".
+inline void PrintTo(SampleStatus status, std::ostream* out) { *out << toString(status); }
+inline void PrintTo(PlanStatus status, std::ostream* out) { *out << toString(status); }
+inline void PrintTo(TourStatus status, std::ostream* out) { *out << toString(status); }
+
+}  // namespace surfscout
 
 namespace surfscout::conformance {
 
