@@ -10,6 +10,10 @@
 # through this function without its conformance tests.
 function(surfscout_add_plugin name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;INCLUDE_DIRS" ${ARGN})
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "surfscout_add_plugin(${name}): unexpected arguments "
+                        "'${ARG_UNPARSED_ARGUMENTS}'; expected SOURCES, LIBRARIES, INCLUDE_DIRS")
+  endif()
   if(NOT ARG_SOURCES)
     message(FATAL_ERROR "surfscout_add_plugin(${name}): SOURCES is required")
   endif()
