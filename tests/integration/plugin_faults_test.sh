@@ -36,6 +36,11 @@ case "$case_name" in
       "$runner" --library "$plugins/libtest_builtin_clash.so"
     expect 2 "cannot load /nonexistent/libx.so" "$runner" --library=/nonexistent/libx.so
     expect 0 "SamplerConformance/test_sampler." "$runner" --library "$good" --gtest_list_tests
+    expect 2 "--timeout-s needs a number of seconds" "$runner" --timeout-s 0 --library "$good"
+    # A method that never returns fails the run by name instead of hanging it.
+    expect 1 "SamplerConformance/test_hanging_sampler.NodesStayInRegionAndFree still running after 2 s" \
+      "$runner" --timeout-s 2 --library "$plugins/libtest_throwing_sampler.so" \
+      --gtest_filter='SamplerConformance/test_hanging_sampler.NodesStayInRegionAndFree'
     ;;
   run_failure)
     for entry in "test_throwing_sampler|plan() threw: probe grow failure" \

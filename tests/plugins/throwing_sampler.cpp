@@ -1,4 +1,6 @@
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 
 #include "surfscout/plugin_api.hpp"
 #include "test_sampler.hpp"
@@ -7,14 +9,16 @@ namespace {
 
 // Samplers with the bugs a plugin may have: the factory reads a parameter it
 // did not declare, the constructor throws, grow() throws a std::exception or
-// something else, or returns a kOk or a kTimeout tree without nodes.
+// something else, returns a kOk or a kTimeout tree without nodes, or never
+// returns.
 enum class Fault {
   kReadsUndeclared,
   kThrowsInConstructor,
   kThrowsStd,
   kThrowsInt,
   kNoRoot,
-  kNoRootTimeout
+  kNoRootTimeout,
+  kNeverReturns
 };
 
 class FaultySampler : public surfscout::test::RootOnlySampler {
@@ -26,6 +30,7 @@ class FaultySampler : public surfscout::test::RootOnlySampler {
   surfscout::SampleTree grow(const surfscout::SampleRequest&) override {
     if (fault_ == Fault::kThrowsStd) throw std::runtime_error("probe grow failure");
     if (fault_ == Fault::kThrowsInt) throw 42;
+    while (fault_ == Fault::kNeverReturns) std::this_thread::sleep_for(std::chrono::seconds(1));
     surfscout::SampleTree tree;
     tree.status =
         fault_ == Fault::kNoRoot ? surfscout::SampleStatus::kOk : surfscout::SampleStatus::kTimeout;
@@ -45,7 +50,8 @@ SURFSCOUT_PLUGIN(registry) {
         std::pair{"test_throwing_sampler", Fault::kThrowsStd},
         std::pair{"test_int_throwing_sampler", Fault::kThrowsInt},
         std::pair{"test_rootless_sampler", Fault::kNoRoot},
-        std::pair{"test_rootless_timeout_sampler", Fault::kNoRootTimeout}}) {
+        std::pair{"test_rootless_timeout_sampler", Fault::kNoRootTimeout},
+        std::pair{"test_hanging_sampler", Fault::kNeverReturns}}) {
     registry.add<surfscout::Sampler>(name, "a faulty sampler", surfscout::ParamSpecs(),
                                      [fault](const surfscout::ParamSet& params) {
                                        if (fault == Fault::kReadsUndeclared)

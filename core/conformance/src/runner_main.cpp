@@ -7,8 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
 #include <iostream>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "surfscout/conformance/suites.hpp"
@@ -17,10 +22,75 @@
 namespace {
 
 constexpr int kExitBadInput = 2;
+constexpr int kExitTestsFailed = 1;
+constexpr double kDefaultTimeoutS = 300;
 constexpr const char* kUsage =
-    "usage: surfscout-conformance [--library PATH]... [--gtest_OPTION...]\n"
+    "usage: surfscout-conformance [--library PATH]... [--timeout-s S] [--gtest_OPTION...]\n"
     "  --library PATH  test the plugins this shared library registers (repeatable);\n"
-    "                  without it, every plugin on the default paths\n";
+    "                  without it, every plugin on the default paths\n"
+    "  --timeout-s S   fail the run when one test takes longer (default 300)\n";
+
+// A plugin method that never returns would hang the whole run without a name
+// on it: past the limit, this names the test and ends the process.
+class Watchdog {
+ public:
+  explicit Watchdog(double limit_s)
+      : limit_(std::chrono::duration<double>(limit_s)), thread_([this] { watch(); }) {}
+  ~Watchdog() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  void started(std::string name) {
+    std::lock_guard lock(mutex_);
+    name_ = std::move(name);
+    start_ = Clock::now();
+    running_ = true;
+  }
+  void ended() {
+    std::lock_guard lock(mutex_);
+    running_ = false;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void watch() {
+    std::unique_lock lock(mutex_);
+    while (!stop_) {
+      if (running_ && Clock::now() - start_ > limit_) {
+        std::cerr << "surfscout-conformance: " << name_ << " still running after " << limit_.count()
+                  << " s: a plugin method that never returns? (--timeout-s)" << std::endl;
+        std::_Exit(kExitTestsFailed);
+      }
+      wake_.wait_for(lock, std::chrono::milliseconds(100));
+    }
+  }
+
+  std::chrono::duration<double> limit_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  bool running_ = false;
+  std::string name_;
+  Clock::time_point start_;
+  std::thread thread_;  // last: starts once the members above exist
+};
+
+// GoogleTest owns its listeners; this one only reports to the watchdog.
+class WatchdogListener : public testing::EmptyTestEventListener {
+ public:
+  explicit WatchdogListener(Watchdog& watchdog) : watchdog_(watchdog) {}
+  void OnTestStart(const testing::TestInfo& info) override {
+    watchdog_.started(std::string(info.test_suite_name()) + "." + info.name());
+  }
+  void OnTestEnd(const testing::TestInfo&) override { watchdog_.ended(); }
+
+ private:
+  Watchdog& watchdog_;
+};
 
 int badInput(const std::string& message) {
   std::cerr << "surfscout-conformance: " << message << "\n" << kUsage;
@@ -32,9 +102,16 @@ int badInput(const std::string& message) {
 int main(int argc, char** argv) {
   std::vector<std::string> libraries;
   std::vector<char*> gtest_args{argv[0]};
+  double timeout_s = kDefaultTimeoutS;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--library") {
+    if (arg == "--timeout-s") {
+      char* end = nullptr;
+      timeout_s = i + 1 < argc ? std::strtod(argv[++i], &end) : 0;
+      if (end == nullptr || *end != '\0' || !(timeout_s > 0) || timeout_s > 1e6) {
+        return badInput("--timeout-s needs a number of seconds in (0, 1e6]");
+      }
+    } else if (arg == "--library") {
       if (i + 1 >= argc || std::string(argv[i + 1]).starts_with("--")) {
         return badInput("--library needs a path");
       }
@@ -105,6 +182,8 @@ int main(int argc, char** argv) {
   int gtest_argc = static_cast<int>(gtest_args.size());
   gtest_args.push_back(nullptr);  // argv[argc] must be null
   testing::InitGoogleTest(&gtest_argc, gtest_args.data());
+  Watchdog watchdog(timeout_s);
+  testing::UnitTest::GetInstance()->listeners().Append(new WatchdogListener(watchdog));
   const int result = RUN_ALL_TESTS();
   // A --gtest_filter that selects nothing would otherwise pass.
   if (result == 0 && testing::UnitTest::GetInstance()->test_to_run_count() == 0) {
