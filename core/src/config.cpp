@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -34,6 +35,18 @@ std::string joinDiagnostics(const std::vector<Diagnostic>& diagnostics) {
                      (diagnostics.size() == 1 ? "" : "s") + ":";
   for (const auto& d : diagnostics) text += "\n  " + d.format();
   return text;
+}
+
+// The default plugins being expanded, outermost first ("sampler 'rrt'").
+using DefaultChain = std::vector<std::string>;
+
+// "sampler 'b' -> sampler 'a' -> sampler 'b'" when expanding `key` would
+// repeat one already in `chain`; nullopt otherwise.
+std::optional<std::string> defaultCycle(const DefaultChain& chain, const std::string& key) {
+  if (std::find(chain.begin(), chain.end(), key) == chain.end()) return std::nullopt;
+  std::string text;
+  for (const auto& k : chain) text += k + " -> ";
+  return text + key;
 }
 
 std::string joinPath(const std::string& parent, const std::string& key) {
@@ -340,11 +353,9 @@ class Validator {
     // nested plugin B whose default nested plugin is A again.
     const std::string key = spec.plugin_interface + " '" + type + "'";
     if (absent) {
-      if (std::find(default_chain_.begin(), default_chain_.end(), key) != default_chain_.end()) {
-        std::string chain;
-        for (const auto& k : default_chain_) chain += k + " -> ";
+      if (const auto cycle = defaultCycle(default_chain_, key)) {
         report(node, path, type,
-               "the defaults nest without end (" + chain + key + "); give " + path +
+               "the defaults nest without end (" + *cycle + "); give " + path +
                    " explicitly, or fix the plugins' declared defaults");
         return std::nullopt;
       }
@@ -360,7 +371,7 @@ class Validator {
   std::filesystem::path base_dir_;
   std::map<std::string, std::string> overrides_;
   std::vector<Diagnostic> diagnostics_;
-  std::vector<std::string> default_chain_;  // nested default plugins being expanded
+  DefaultChain default_chain_;
 };
 
 std::vector<std::string> splitPath(const std::string& path) {
@@ -510,9 +521,6 @@ void emit(YAML::Emitter& out, const ParamSet& params) {
   out << YAML::EndMap;
 }
 
-// `chain`: the default plugins being expanded, outermost first.
-using DefaultChain = std::vector<std::string>;
-
 PluginChoice defaultChoiceOf(const Registry& registry, const std::string& interface,
                              const std::string& name, DefaultChain& chain);
 
@@ -555,10 +563,8 @@ PluginChoice defaultChoiceOf(const Registry& registry, const std::string& interf
                         "'; known: " + (known.empty() ? "(none loaded)" : known));
   }
   const std::string key = interface + " '" + name + "'";
-  if (std::find(chain.begin(), chain.end(), key) != chain.end()) {
-    std::string text;
-    for (const auto& k : chain) text += k + " -> ";
-    throw RegistryError("the plugins' declared defaults nest without end (" + text + key + ")");
+  if (const auto cycle = defaultCycle(chain, key)) {
+    throw RegistryError("the plugins' declared defaults nest without end (" + *cycle + ")");
   }
   chain.push_back(key);
   PluginChoice choice{name, std::make_shared<const ParamSet>(

@@ -143,16 +143,22 @@ TEST(PluginHost, DefaultPluginDirSitsBesideTheCoreLibrary) {
             std::filesystem::weakly_canonical(SURFSCOUT_PLUGIN_DIR));
 }
 
-// A plugin author's declaration mistakes fail at registration, where the host
-// names the library, not later as the user's config error.
-std::string declarationError(const std::function<void(ParamSpecs&)>& declare) {
+// The message of the Error that `act` throws on a fresh Subject, or "no error".
+template <class Error, class Subject>
+std::string errorOn(const std::function<void(Subject&)>& act) {
   try {
-    ParamSpecs specs;
-    declare(specs);
-  } catch (const ParamError& e) {
+    Subject subject;
+    act(subject);
+  } catch (const Error& e) {
     return e.what();
   }
   return "no error";
+}
+
+// A plugin author's declaration mistakes fail at registration, where the host
+// names the library, not later as the user's config error.
+std::string declarationError(const std::function<void(ParamSpecs&)>& declare) {
+  return errorOn<ParamError>(declare);
 }
 
 TEST(ParamDeclarations, DefaultsMustKeepTheirOwnRules) {
@@ -192,13 +198,7 @@ TEST(ParamDeclarations, NamesAreConfigKeys) {
 }
 
 std::string registrationError(const std::function<void(Registry&)>& add) {
-  try {
-    Registry registry;
-    add(registry);
-  } catch (const RegistryError& e) {
-    return e.what();
-  }
-  return "no error";
+  return errorOn<RegistryError>(add);
 }
 
 std::unique_ptr<Sampler> makeSampler(const ParamSet&) {
