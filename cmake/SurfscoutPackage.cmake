@@ -1,11 +1,11 @@
-# Installs the SDK: headers, the core library, the conformance runner, the
-# plugins, data, and a CMake package so out-of-tree plugins can do
+# Installs the SDK: the sdk and testing libraries with their headers (and no
+# other headers: a plugin cannot include the simulator or the referee), the
+# tools and the libraries they run on, the conformance runner, the plugins,
+# data, and a CMake package so out-of-tree plugins can do
 #   find_package(surfscout REQUIRED)
 #   surfscout_add_plugin(my_plugin SOURCES my_plugin.cpp)
 include(CMakePackageConfigHelpers)
 
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/include/surfscout
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/robots DESTINATION ${CMAKE_INSTALL_DATADIR}/surfscout)
 install(EXPORT surfscoutTargets NAMESPACE surfscout::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surfscout)

@@ -1,13 +1,8 @@
-# One folder per plugin library.
-add_subdirectory(rrt_sampler)
-add_subdirectory(ompl_sampler)
-add_subdirectory(rh_nbv)
-add_subdirectory(octomap_map)
-add_subdirectory(fcl_collision)
-add_subdirectory(pattern)
-add_subdirectory(tsdf)
-add_subdirectory(two_opt)
-add_subdirectory(gtsp_two_opt)
-add_subdirectory(nlopt_refined)
-add_subdirectory(poisson_analyzer)
-add_subdirectory(sbe)
+# plugins/<interface>/<registered name>/: one plugin library each, built with
+# surfscout_add_plugin() against the sdk alone, its tests and benchmarks beside it.
+foreach(dir
+    maps/octomap collision/fcl surface/tsdf analysis/poisson sensors/depth_camera
+    samplers/rrt samplers/ompl_rrt tours/two_opt tours/gtsp_two_opt tours/nlopt_refined
+    planners/rh_nbv planners/pattern planners/sbe)
+  add_subdirectory(${dir})
+endforeach()

@@ -42,6 +42,12 @@ if planner in ("sbe", "online_insp"):
     if missing: sys.exit(f"FAIL: cpu_time_s lacks {sorted(missing)}")
 elif "plan_latency_count" not in stats:
     sys.exit(f"FAIL: planner_statistics lacks plan_latency_count: {stats}")
+# What the planner draws for the report: SBE its sectors, the others nothing.
+overlays = json.load(open(sys.argv[1].replace("metrics.json", "planner_overlays.json")))
+sectors = overlays["boxes_W"].get("sectors", [])
+if planner == "sbe" and stats.get("sectors") != len(sectors):
+    sys.exit(f"FAIL: {len(sectors)} sectors drawn, {stats.get('sectors')} planned")
+if planner != "sbe" and sectors: sys.exit(f"FAIL: {planner} drew {len(sectors)} sectors")
 if m["surface_coverage"] < min_coverage:
     sys.exit(f"FAIL: surface coverage {m['surface_coverage']:.3f} < {min_coverage}")
 print(f"{planner}: {m['completion_time_s']:.0f} s simulated, {m['path_length_m']:.1f} m, "

@@ -39,7 +39,7 @@ copy_run() {
 
 # A sweep folder at $1 in `surfscout sweep`'s layout, from copies of the
 # fixture run given the folders' seeds: two seeds of one group, one run of a
-# group with an override folder, 4 x 4 x 5 m sectors in rh_nbv's seed 1.
+# group with an override folder, 4 x 4 x 5 m sectors drawn by rh_nbv's seed 1.
 make_sweep() {
   local run
   for run in rh_nbv/seed_1 rh_nbv/seed_2 pattern/fast/seed_1; do
@@ -51,7 +51,23 @@ m["seed"] = int(sys.argv[2])
 json.dump(m, open(sys.argv[1], "w"))
 PY
   done
-  sed -i 's/^planner:$/planner:\n  sector_size_m: [4, 4, 5]/' "$1/runs/quick/rh_nbv/seed_1/config.resolved.yaml"
+  # What a planner with sectors writes (planner_overlays.json): the box in 4 x 4 x 5 m cells.
+  /usr/bin/python3 - "$1/runs/quick/rh_nbv/seed_1" <<'PY' || fail "cannot write the sectors"
+import json, sys
+run = sys.argv[1]
+scene = json.load(open(run + "/metrics.json"))["scene"]
+lo, hi = scene["box_min_m"], scene["box_max_m"]
+size = [4.0, 4.0, 5.0]
+counts = [max(1, round((hi[a] - lo[a]) / size[a])) for a in range(3)]
+boxes = []
+for i in range(counts[0]):
+    for j in range(counts[1]):
+        for k in range(counts[2]):
+            cell = (i, j, k)
+            boxes.append([lo[a] + cell[a] * size[a] for a in range(3)] +
+                         [min(hi[a], lo[a] + (cell[a] + 1) * size[a]) for a in range(3)])
+json.dump({"boxes_W": {"sectors": boxes}, "points_W": {}}, open(run + "/planner_overlays.json", "w"))
+PY
   printf 'scene,planner,seed\n' > "$1/results.csv"
 }
 
@@ -112,7 +128,7 @@ metrics.json|m = json.loads(text); m["coverage_curve"][0]["explored_free_fractio
 metrics.json|m = json.loads(text); m["scene"]["box_max_m"] = [1, 2]; text = json.dumps(m)|metrics.json: scene: key 'box_max_m' = [1,2]: must be 3 numbers
 metrics.json|m = json.loads(text); m["coverage_curve"].append({"t_s": 1.0}); text = json.dumps(m)|]: t_s = 1 must not precede the previous
 trajectory.csv|text = text.replace("\n", "\n1,2,x,4,5\n", 1)|trajectory.csv:2: must hold 5 comma-separated finite numbers
-config.resolved.yaml|text = text.replace("planner:\n", "planner:\n  sector_size_m: [0, 4, 5]\n")|planner.sector_size_m must be a positive number or 3 positive numbers
+planner_overlays.json|m = json.loads(text); m["boxes_W"]["sectors"] = [[0, 4, 5]]; text = json.dumps(m)|boxes_W.sectors must be a list of boxes, each 6 finite numbers
 surface.ply|data = data[:len(data) - 9]|surface.ply: data ends early
 surface.ply|remove|missing surface.ply
 scene_mesh.ply|data = data[:-4] + (10**9).to_bytes(4, "little")|scene_mesh.ply: a face refers to a vertex outside

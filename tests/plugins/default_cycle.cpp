@@ -1,4 +1,4 @@
-#include "surfscout/plugin_api.hpp"
+#include "surfscout/sdk/plugin_api.hpp"
 #include "test_sampler.hpp"
 
 // Two samplers whose nested-sampler defaults name each other: each is a valid

@@ -1,7 +1,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "surfscout/plugin_api.hpp"
+#include "surfscout/sdk/plugin_api.hpp"
 #include "test_sampler.hpp"
 
 // Prints while it registers, as a plugin left with debug output does: the

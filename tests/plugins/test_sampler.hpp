@@ -1,6 +1,6 @@
 #pragma once
 // A minimal Sampler for the host tests: returns the root only.
-#include "surfscout/interfaces/sampler.hpp"
+#include "surfscout/sdk/interfaces/sampler.hpp"
 
 namespace surfscout::test {
 

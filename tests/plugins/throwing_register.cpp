@@ -1,6 +1,6 @@
 #include <stdexcept>
 
-#include "surfscout/plugin_api.hpp"
+#include "surfscout/sdk/plugin_api.hpp"
 #include "test_sampler.hpp"
 
 SURFSCOUT_PLUGIN(registry) {

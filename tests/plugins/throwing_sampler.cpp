@@ -2,7 +2,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "surfscout/plugin_api.hpp"
+#include "surfscout/sdk/plugin_api.hpp"
 #include "test_sampler.hpp"
 
 namespace {

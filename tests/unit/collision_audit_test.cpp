@@ -1,4 +1,4 @@
-#include "surfscout/collision_audit.hpp"
+#include "surfscout/sim/collision_audit.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,8 +5,8 @@
 
 #include <fstream>
 
-#include "surfscout/config.hpp"
-#include "surfscout/plugin_host.hpp"
+#include "surfscout/host/config.hpp"
+#include "surfscout/host/plugin_host.hpp"
 
 namespace surfscout {
 namespace {

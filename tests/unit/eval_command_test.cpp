@@ -1,4 +1,4 @@
-#include "eval_command.hpp"
+#include "surfscout/cli/eval_command.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "surfscout/evaluation.hpp"
-#include "surfscout/ply.hpp"
-#include "surfscout/scene.hpp"
+#include "surfscout/eval/evaluation.hpp"
+#include "surfscout/sdk/ply.hpp"
+#include "surfscout/sim/scene.hpp"
 
 namespace surfscout {
 namespace {

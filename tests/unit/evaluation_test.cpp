@@ -1,4 +1,4 @@
-#include "surfscout/evaluation.hpp"
+#include "surfscout/eval/evaluation.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <limits>
 #include <numbers>
 
-#include "surfscout/ground_truth.hpp"
-#include "surfscout/random.hpp"
-#include "surfscout/scene.hpp"
+#include "surfscout/eval/ground_truth.hpp"
+#include "surfscout/sdk/random.hpp"
+#include "surfscout/sim/scene.hpp"
 
 namespace surfscout {
 namespace {

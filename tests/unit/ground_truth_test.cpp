@@ -1,11 +1,11 @@
-#include "surfscout/ground_truth.hpp"
+#include "surfscout/eval/ground_truth.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "surfscout/scene.hpp"
+#include "surfscout/sim/scene.hpp"
 
 namespace surfscout {
 namespace {
@@ -200,8 +200,8 @@ TEST(FreeSpace, SpaceBehindAGapNarrowerThanThePassageIsInaccessible) {
   EXPECT_TRUE(robot.isFree(Vec3(1.625, 1.4, 1.4)));  // in the hole
   // A 0.6 m passage fits through it.
   EXPECT_EQ(computeFreeSpace(mesh, kBox, start, kRes, 0.6).free_count, plain.free_count);
-  EXPECT_THROW(computeFreeSpace(mesh, kBox, start, kRes, -1.0), SceneError);
-  EXPECT_THROW(computeFreeSpace(mesh, kBox, start, kRes, 10.0), SceneError);  // fits nowhere
+  EXPECT_THROW(computeFreeSpace(mesh, kBox, start, kRes, -1.0), GroundTruthError);
+  EXPECT_THROW(computeFreeSpace(mesh, kBox, start, kRes, 10.0), GroundTruthError);  // fits nowhere
 }
 
 TEST(FreeSpace, CountMappedFreeAsksThePredicateAboutFreeVoxelCentres) {
@@ -225,15 +225,15 @@ TEST(FreeSpace, RejectsBadInputsWithContext) {
   try {
     computeFreeSpace(mesh, kBox, Vec3(1.2, 1.5, 1.5), kRes);
     FAIL() << "start in a structure voxel accepted";
-  } catch (const SceneError& e) {
+  } catch (const GroundTruthError& e) {
     EXPECT_THAT(e.what(), HasSubstr("start (1.2, 1.5, 1.5) is inside the structure"));
   }
-  EXPECT_THROW(computeFreeSpace(mesh, kBox, Vec3(-0.1, 1, 1), kRes), SceneError);
-  EXPECT_THROW(computeFreeSpace(mesh, kBox, Vec3(0.1, 0.1, 0.1), 0.0), SceneError);
+  EXPECT_THROW(computeFreeSpace(mesh, kBox, Vec3(-0.1, 1, 1), kRes), GroundTruthError);
+  EXPECT_THROW(computeFreeSpace(mesh, kBox, Vec3(0.1, 0.1, 0.1), 0.0), GroundTruthError);
   EXPECT_THROW(computeFreeSpace(mesh, Aabb{Vec3::Zero(), Vec3(1, 0, 1)}, Vec3::Zero(), kRes),
-               SceneError);
+               GroundTruthError);
   EXPECT_THROW(computeFreeSpace(mesh, Aabb{Vec3::Zero(), Vec3::Constant(1e4)}, Vec3::Zero(), 0.01),
-               SceneError);
+               GroundTruthError);
 }
 
 }  // namespace

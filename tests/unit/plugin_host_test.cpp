@@ -6,10 +6,10 @@
 #include <cmath>
 #include <functional>
 
-#include "surfscout/config.hpp"
-#include "surfscout/interfaces/sampler.hpp"
-#include "surfscout/plugin_api.hpp"
-#include "surfscout/plugin_host.hpp"
+#include "surfscout/host/config.hpp"
+#include "surfscout/host/plugin_host.hpp"
+#include "surfscout/sdk/interfaces/sampler.hpp"
+#include "surfscout/sdk/plugin_api.hpp"
 #include "test_sampler.hpp"
 
 namespace surfscout {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "surfscout/ply.hpp"
+#include "surfscout/sdk/ply.hpp"
 
 namespace surfscout {
 namespace {

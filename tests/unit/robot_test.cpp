@@ -1,4 +1,4 @@
-#include "surfscout/robot.hpp"
+#include "surfscout/sim/robot.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

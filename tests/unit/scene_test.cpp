@@ -1,4 +1,4 @@
-#include "surfscout/scene.hpp"
+#include "surfscout/sim/scene.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include <set>
 #include <sstream>
 
-#include "surfscout/ground_truth.hpp"
+#include "surfscout/eval/ground_truth.hpp"
 
 namespace surfscout {
 namespace {

@@ -1,4 +1,4 @@
-#include "surfscout/sweep.hpp"
+#include "surfscout/experiments/sweep.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "surfscout/plugin_host.hpp"
-#include "surfscout/sweep_summary.hpp"
+#include "surfscout/experiments/sweep_summary.hpp"
+#include "surfscout/host/plugin_host.hpp"
 
 namespace surfscout {
 namespace {

@@ -10,8 +10,8 @@
 #include <numbers>
 #include <string>
 
-#include "surfscout/random.hpp"
-#include "surfscout/tour.hpp"
+#include "surfscout/sdk/random.hpp"
+#include "surfscout/sdk/tour.hpp"
 
 namespace surfscout {
 namespace {

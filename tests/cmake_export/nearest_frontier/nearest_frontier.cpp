@@ -10,16 +10,15 @@
 #include <map>
 #include <string>
 
-#include <surfscout/config.hpp>
-#include <surfscout/interfaces/collision_checker.hpp>
-#include <surfscout/interfaces/planner.hpp>
-#include <surfscout/interfaces/sampler.hpp>
-#include <surfscout/interfaces/volumetric_map.hpp>
-#include <surfscout/lifecycle.hpp>
-#include <surfscout/plugin_api.hpp>
-#include <surfscout/registry.hpp>
-#include <surfscout/sample_request.hpp>
-#include <surfscout/timing.hpp>
+#include <surfscout/sdk/interfaces/collision_checker.hpp>
+#include <surfscout/sdk/interfaces/planner.hpp>
+#include <surfscout/sdk/interfaces/sampler.hpp>
+#include <surfscout/sdk/interfaces/volumetric_map.hpp>
+#include <surfscout/sdk/lifecycle.hpp>
+#include <surfscout/sdk/plugin_api.hpp>
+#include <surfscout/sdk/registry.hpp>
+#include <surfscout/sdk/sample_request.hpp>
+#include <surfscout/sdk/timing.hpp>
 
 namespace {
 

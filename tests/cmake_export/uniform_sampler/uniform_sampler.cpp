@@ -4,11 +4,11 @@
 #include <cmath>
 #include <numbers>
 
-#include <surfscout/interfaces/collision_checker.hpp>
-#include <surfscout/interfaces/sampler.hpp>
-#include <surfscout/lifecycle.hpp>
-#include <surfscout/plugin_api.hpp>
-#include <surfscout/sample_request.hpp>
+#include <surfscout/sdk/interfaces/collision_checker.hpp>
+#include <surfscout/sdk/interfaces/sampler.hpp>
+#include <surfscout/sdk/lifecycle.hpp>
+#include <surfscout/sdk/plugin_api.hpp>
+#include <surfscout/sdk/sample_request.hpp>
 
 namespace {
 

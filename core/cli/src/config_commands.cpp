@@ -1,0 +1,84 @@
+#include "surfscout/cli/config_commands.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "surfscout/cli/cli_support.hpp"
+#include "surfscout/host/config.hpp"
+#include "surfscout/host/plugin_host.hpp"
+#include "surfscout/sim/mission.hpp"
+
+namespace surfscout {
+namespace {
+
+std::vector<Override> parseOverrides(const std::vector<std::string>& sets,
+                                     std::optional<long long> seed) {
+  std::vector<Override> overrides;
+  for (const auto& s : sets) overrides.push_back(parseOverride(s));
+  if (seed) overrides.push_back({"seed", std::to_string(*seed)});
+  return overrides;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+CLI::App* addValidateSubcommand(CLI::App& app, ValidateOptions& options) {
+  auto* validate = app.add_subcommand("validate", "Check a config without running it");
+  validate->add_option("config", options.config, "Experiment config (YAML)")->required();
+  validate->add_option("--set", options.sets, "Override a key: a.b.c=VALUE (repeatable)");
+  return validate;
+}
+
+CLI::App* addRunSubcommand(CLI::App& app, RunCommandOptions& options) {
+  auto* run = app.add_subcommand("run", "Run one exploration and write its results folder");
+  run->add_option("config", options.config, "Experiment config (YAML)")->required();
+  run->add_option("--seed", options.seed, "Random seed (overrides the config's seed)")
+      ->check(cli::integerIn(0, kMaxSeed));
+  run->add_option("--out", options.out_dir, "Results folder")->capture_default_str();
+  run->add_option("--set", options.sets, "Override a key: a.b.c=VALUE (repeatable)");
+  run->add_flag("--no-progress", options.no_progress, "Plain log lines even on a terminal");
+  return run;
+}
+
+int runValidateCommand(const ValidateOptions& options) {
+  PluginHost host;
+  host.loadDefaultPaths();
+  cli::requireCleanLoad(host);
+  const auto config =
+      loadConfig(options.config, parseOverrides(options.sets, {}), experimentSchema(), host);
+  checkRunInputs(config, host);
+  const auto& root = config.root;
+  std::cout << options.config << ": OK (planner " << root.getPlugin("planner").type << ", map "
+            << root.getPlugin("map").type << ", sensor " << root.getPlugin("sensor").type
+            << ", scene " << root.getSection("scene").getString("mesh") << ", seed "
+            << root.getInt("seed") << ")\n";
+  return 0;
+}
+
+int runRunCommand(const RunCommandOptions& options) {
+  PluginHost host;
+  host.loadDefaultPaths();
+  cli::requireCleanLoad(host);
+  const auto config = loadConfig(options.config, parseOverrides(options.sets, options.seed),
+                                 experimentSchema(), host);
+  RunOptions run;
+  run.out_dir = options.out_dir;
+  run.progress_bar = !options.no_progress && ::isatty(::fileno(stderr));
+  run.config_text = readFile(options.config);
+  const auto outcome = runExperiment(config, host, run);
+  std::cout << "results: " << std::filesystem::absolute(options.out_dir).string() << "\n";
+  return outcome.collisions == 0 ? 0 : 1;
+}
+
+}  // namespace surfscout

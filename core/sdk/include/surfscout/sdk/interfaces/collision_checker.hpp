@@ -1,0 +1,34 @@
+#pragma once
+// CollisionChecker: is the robot's collision geometry at a configuration, or
+// swept along a straight segment, clear of the map?
+//
+// Lifecycle: construct(params) -> setup(robot, map) -> queries.
+// Ownership: the map is borrowed and must outlive the checker (it keeps
+// changing; queries always see its current state).
+// Thread safety: queries are const and may run concurrently, not with map updates.
+
+#include "surfscout/sdk/robot_model.hpp"
+#include "surfscout/sdk/types.hpp"
+
+namespace surfscout {
+
+class VolumetricMap;
+
+/// What unknown cells count as. Executed motions always use kBlocked.
+enum class UnknownPolicy { kBlocked, kFree };
+
+class CollisionChecker {
+ public:
+  static constexpr const char* kInterfaceName = "collision_checker";
+  virtual ~CollisionChecker() = default;
+
+  virtual void setup(const RobotModel& robot, const VolumetricMap& map) = 0;
+  /// False also outside the map's box.
+  virtual bool isFree(const Pose4& q, UnknownPolicy unknown) const = 0;
+  /// The straight segment a->b (positions interpolated linearly, yaw turning
+  /// the shorter way round, as the run loop flies it) at a spacing fine enough
+  /// that no cell can be skipped.
+  virtual bool isSegmentFree(const Pose4& a, const Pose4& b, UnknownPolicy unknown) const = 0;
+};
+
+}  // namespace surfscout

@@ -1,0 +1,33 @@
+#pragma once
+// What a plugin knows of the robot: its collision geometry and where the
+// camera sits on it, in the body frame B, and its kinematic limits. The
+// simulator reads them from a URDF and the config (surfscout/sim/robot.hpp);
+// plugins only receive them.
+
+#include <string>
+
+#include "surfscout/sdk/types.hpp"
+
+namespace surfscout {
+
+struct CollisionShape {
+  enum class Kind { kBox, kCylinder, kSphere };
+  Kind kind = Kind::kBox;
+  Vec3 box_size_m = Vec3::Zero();           // kBox: full edge lengths
+  double radius_m = 0;                      // kCylinder, kSphere
+  double length_m = 0;                      // kCylinder, along the shape's z
+  Transform T_B_S = Transform::Identity();  // shape frame in the body frame
+
+  /// Radius of a sphere about the body origin enclosing the shape.
+  double boundingRadius() const;
+};
+
+struct RobotModel {
+  std::string name;
+  CollisionShape collision;
+  Transform T_B_C = Transform::Identity();  // camera optical frame (z forward) in B
+  double max_speed_mps = 0.2;
+  double max_yaw_rate_radps = 0.5;
+};
+
+}  // namespace surfscout

@@ -1,0 +1,50 @@
+#pragma once
+// One exploration run: builds the scene and the plugins a validated config
+// chooses, flies the robot until a stop rule fires, and writes the results
+// folder. The parts are apart so that each can be tested on its own: the
+// wiring (mission_plugins.hpp), the referee (referee.hpp), the flight
+// (flight.hpp), the stop rules (stop_rules.hpp), the progress line
+// (progress.hpp) and the results (run_metrics.hpp, results_folder.hpp).
+
+#include <filesystem>
+#include <string>
+
+#include "surfscout/host/config.hpp"
+#include "surfscout/host/plugin_host.hpp"
+#include "surfscout/sim/experiment_schema.hpp"
+#include "surfscout/sim/mission_plugins.hpp"
+#include "surfscout/sim/results_folder.hpp"
+#include "surfscout/sim/revision.hpp"
+
+namespace surfscout {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool progress_bar = false;  // redraw one terminal line instead of log lines
+  std::string config_text;    // the file as written, kept beside the results
+};
+
+struct RunOutcome {
+  std::string terminated_by;  // "explored_fraction", "time_limit", "planner_done", ...
+  double explored_free_fraction = 0;
+  std::size_t collisions = 0;
+};
+
+/// Checks options.out_dir first (ResultsFolderError). Throws
+/// SceneError/RobotError/RegistryError for bad inputs found while building.
+/// Results already written are never left half-written or mixed: the folder
+/// is created or touched only once the run has ended, its old metrics.json (the mark of
+/// a complete result) goes first and the new one is written last, and a
+/// result file this run does not write (octomap.bt, low_confidence.ply) is
+/// removed.
+RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
+                         const RunOptions& options);
+
+/// What `surfscout validate` and a sweep check before anything runs:
+/// constructPlugins, then the scene (mesh file, box, start; buildScene) and
+/// the robot (URDF; loadRobot). Throws what those throw. What needs the
+/// free-space ground truth (a start inside the structure, a box thinner than
+/// one map cell) is left to the run.
+void checkRunInputs(const LoadedConfig& config, const PluginHost& host);
+
+}  // namespace surfscout

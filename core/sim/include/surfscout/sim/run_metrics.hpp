@@ -1,0 +1,52 @@
+#pragma once
+// What a run's metrics.json records (docs/evaluation.md defines each figure),
+// gathered when the run ends.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "surfscout/eval/evaluation.hpp"
+#include "surfscout/eval/ground_truth.hpp"
+#include "surfscout/sdk/interfaces/planner.hpp"
+#include "surfscout/sim/flight.hpp"
+#include "surfscout/sim/scene.hpp"
+
+namespace surfscout {
+
+/// One point of the coverage curve: the figures at simulated time t_s.
+struct CoveragePoint {
+  double t_s = 0;
+  CoverageResult coverage;
+  double explored_free_fraction = 0;
+};
+
+struct RunMetrics {
+  double completion_time_s = 0;
+  double path_length_m = 0;
+  double explored_free_fraction = 0;
+  FlightCounts flight;
+  std::string terminated_by;
+  std::string termination_message;
+  double wall_time_s = 0;
+  std::size_t planner_calls = 0;
+  std::map<std::string, double> cpu_time_s;  // the run's modules, then "planner.<module>"
+  std::map<std::string, double> planner_statistics;
+  std::uint64_t seed = 0;
+  std::string planner;
+  const Scene* scene = nullptr;                      // not owned
+  const FreeSpaceGroundTruth* free_space = nullptr;  // not owned
+  const SurfaceGroundTruth* surface = nullptr;       // not owned
+  CoverageResult coverage;                           // the final figures
+  std::vector<CoveragePoint> coverage_curve;
+};
+
+/// metrics.json's text (two-space indented, a final newline).
+std::string metricsJsonText(const RunMetrics& metrics);
+
+/// planner_overlays.json's text: {"boxes_W": {name: [[xmin ymin zmin xmax
+/// ymax zmax], ...]}, "points_W": {name: [[x y z], ...]}}.
+std::string overlaysJsonText(const PlannerOverlays& overlays);
+
+}  // namespace surfscout

@@ -1,0 +1,344 @@
+#include "surfscout/sim/mission.hpp"
+
+#include <spdlog/fmt/fmt.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "surfscout/sdk/interfaces/surface_analyzer.hpp"
+#include "surfscout/sdk/ply.hpp"
+#include "surfscout/sdk/timing.hpp"
+#include "surfscout/sim/flight.hpp"
+#include "surfscout/sim/mission_log.hpp"
+#include "surfscout/sim/progress.hpp"
+#include "surfscout/sim/referee.hpp"
+#include "surfscout/sim/robot.hpp"
+#include "surfscout/sim/run_metrics.hpp"
+#include "surfscout/sim/stop_rules.hpp"
+
+namespace surfscout {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// The run loop over its parts: the plugins fly the robot through the
+/// FlightEnvironment this class implements, the referee measures.
+class Mission final : private FlightEnvironment {
+ public:
+  Mission(const LoadedConfig& config, const PluginHost& host, const RunOptions& options)
+      : config_(config),
+        registry_(host.registry()),
+        options_(options),
+        plugins_(config.root, host.registry()),
+        progress_(options.progress_bar, log_) {}
+
+  RunOutcome run();
+
+ private:
+  void setUp();
+  PlanResult planOnce();
+  void addCoveragePoint();
+  void measureExplored();
+  void end(const Termination& termination);
+  void writeLowConfidence(const fs::path& dir);
+  RunMetrics metrics();
+  void writeResults();
+
+  // FlightEnvironment: the map's checks, the camera, the audit, the log.
+  bool poseFree(const Pose4& q) override;
+  bool segmentFree(const Pose4& a, const Pose4& b) override;
+  void capture(const Pose4& q, double t_s) override;
+  bool stepCollides(const Pose4& from, const Pose4& to) override {
+    return referee_->stepCollides(from, to);
+  }
+  void log(const std::string& text) override { log_.info(text); }
+  void warn(const std::string& text) override { log_.warn(text); }
+
+  const LoadedConfig& config_;
+  const Registry& registry_;
+  const RunOptions& options_;
+  MissionLog log_;
+  MissionPlugins plugins_;
+  ProgressReporter progress_;
+  std::map<std::string, double> cpu_s_;
+
+  std::uint64_t seed_ = 0;
+  Scene scene_;
+  RobotModel robot_;
+  std::unique_ptr<Referee> referee_;
+  std::unique_ptr<Flight> flight_;
+  std::vector<SurfacePoint> reconstruction_;
+  CoverageResult coverage_;
+  std::vector<CoveragePoint> coverage_curve_;
+  double explored_fraction_ = 0;
+  std::size_t plan_calls_ = 0;
+  Termination termination_;
+  double wall_time_s_ = 0;
+};
+
+RunOutcome Mission::run() {
+  const auto wall_start = Clock::now();
+  setUp();
+  const ParamSet& run = config_.root.getSection("run");
+  StopRules rules(run);
+  Schedule explored_check(0, run.getDouble("explored_check_interval_s"));
+  const double curve_interval_s = run.getDouble("coverage_curve_interval_s");
+  Schedule curve(curve_interval_s, curve_interval_s);
+  flight_->capture();
+  if (run.getBool("initial_spin")) flight_->spin();
+  while (true) {
+    const double t_s = flight_->timeS();
+    if (curve.due(t_s)) {
+      addCoveragePoint();
+      curve.taken(t_s);
+    }
+    if (explored_check.due(t_s)) {
+      measureExplored();
+      explored_check.taken(t_s);
+      progress_.report(t_s, explored_fraction_, flight_->pathLengthM(),
+                       flight_->counts().collisions, rules.stopFraction(), rules.maxTimeS());
+    }
+    if (const auto stop = rules.beforePlan(t_s, explored_fraction_)) {
+      termination_ = *stop;
+      break;
+    }
+    if (!poseFree(flight_->pose())) flight_->escape();
+    const PlanResult plan = planOnce();
+    auto stop = rules.onPlan(plan);
+    const bool moved = !stop && plan.status == PlanStatus::kPath &&
+                       flight_->execute(plan.waypoints, rules.maxTimeS());
+    if (!stop) stop = rules.afterMotion(moved, plan);
+    if (stop) {
+      end(*stop);
+      break;
+    }
+    if (moved) continue;
+    log_.info("plan {} gave no executable motion ({}): {}", plan_calls_, toString(plan.status),
+              plan.message);
+    flight_->spin();  // look around: new measurements give the planner new options
+  }
+  progress_.finish();
+  addCoveragePoint();  // the final figures, also the curve's last point
+  wall_time_s_ = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  const double sim_s = flight_->timeS();
+  log_.info("finished: {} ({}); simulated {:.1f} s in {:.1f} s wall: ratio {:.2f}", termination_.by,
+            termination_.message, sim_s, wall_time_s_,
+            wall_time_s_ > 0 ? sim_s / wall_time_s_ : 0.0);
+  writeResults();
+  return RunOutcome{termination_.by, explored_fraction_, flight_->counts().collisions};
+}
+
+void Mission::setUp() {
+  const ParamSet& root = config_.root;
+  seed_ = static_cast<std::uint64_t>(root.getInt("seed"));
+  const Rng rng(seed_);
+  {
+    ScopedCpuTimer timer(cpu_s_, "scene");
+    scene_ = buildScene(root.getSection("scene"));
+  }
+  log_.info(
+      "scene {}: {} triangles ({} degenerate, {} duplicate removed), box [{} {} {}] - "
+      "[{} {} {}]",
+      scene_.name, scene_.mesh_W.triangles.size(), scene_.cleanup.degenerate_removed,
+      scene_.cleanup.duplicate_removed, scene_.box_W.min.x(), scene_.box_W.min.y(),
+      scene_.box_W.min.z(), scene_.box_W.max.x(), scene_.box_W.max.y(), scene_.box_W.max.z());
+  robot_ = loadRobot(root.getSection("robot"));
+  plugins_.setUpWorld(scene_, robot_, rng);
+  const ParamSet& run = root.getSection("run");
+  RefereeOptions referee;
+  referee.map_resolution_m = plugins_.map().resolution();
+  referee.min_passage_m = run.getDouble("ground_truth_min_passage_m");
+  referee.start_free_radius_m = run.getDouble("start_free_radius_m");
+  referee.surface_spacing_m = run.getDouble("ground_truth_spacing_m");
+  referee.coverage_threshold_m = run.getDouble("coverage_threshold_m");
+  referee_ =
+      std::make_unique<Referee>(scene_, robot_, plugins_.sensorModel(), referee, cpu_s_, log_);
+  // The robot occupies its start, so the space around it is free; the camera
+  // never sees it. The referee has checked that the ground truth agrees.
+  plugins_.call("map", "markFree()", [&] { plugins_.map().markFree(referee_->startFreeCube()); });
+  plugins_.setUpPlanner(scene_, robot_, rng);
+  FlightEnvironment& environment = *this;
+  flight_ = std::make_unique<Flight>(robot_, plugins_.framePeriodS(), scene_.start, environment);
+}
+
+PlanResult Mission::planOnce() {
+  const Pose4 q = flight_->pose();
+  PlanResult plan;
+  {
+    ScopedCpuTimer timer(cpu_s_, "planning");
+    plan = plugins_.call("planner", "plan()", [&] { return plugins_.planner().plan(q); });
+  }
+  ++plan_calls_;
+  // Every decision goes to log.txt (not the terminal): what a planner
+  // author reads first when a run goes wrong.
+  log_.fileOnly(fmt::format("plan {} at t {:.1f} s from ({:.2f} {:.2f} {:.2f}): {}: {}",
+                            plan_calls_, flight_->timeS(), q.p_W.x(), q.p_W.y(), q.p_W.z(),
+                            toString(plan.status), plan.message));
+  return plan;
+}
+
+void Mission::end(const Termination& termination) {
+  measureExplored();
+  termination_ = termination;
+}
+
+bool Mission::poseFree(const Pose4& q) {
+  ScopedCpuTimer timer(cpu_s_, "collision_checks");
+  return plugins_.call("collision", "isFree()",
+                       [&] { return plugins_.checker().isFree(q, UnknownPolicy::kBlocked); });
+}
+
+bool Mission::segmentFree(const Pose4& a, const Pose4& b) {
+  ScopedCpuTimer timer(cpu_s_, "collision_checks");
+  return plugins_.call("collision", "isSegmentFree()", [&] {
+    return plugins_.checker().isSegmentFree(a, b, UnknownPolicy::kBlocked);
+  });
+}
+
+void Mission::capture(const Pose4& q, double t_s) {
+  const Transform T_W_C = q.transform() * robot_.T_B_C;
+  DepthImage frame;
+  {
+    ScopedCpuTimer timer(cpu_s_, "sensor");
+    frame =
+        plugins_.call("sensor", "capture()", [&] { return plugins_.sensor().capture(T_W_C, t_s); });
+  }
+  {
+    ScopedCpuTimer timer(cpu_s_, "mapping");
+    plugins_.call("map", "integrate()", [&] { plugins_.map().integrate(frame); });
+  }
+  {
+    ScopedCpuTimer timer(cpu_s_, "surface_model");
+    plugins_.call("surface", "integrate()", [&] { plugins_.surface().integrate(frame); });
+  }
+}
+
+void Mission::addCoveragePoint() {
+  ScopedCpuTimer timer(cpu_s_, "metrics");
+  reconstruction_ = plugins_.call("surface", "extract()",
+                                  [&] { return plugins_.surface().extract(scene_.box_W); });
+  coverage_ = referee_->coverage(reconstruction_);
+  coverage_curve_.push_back(CoveragePoint{flight_->timeS(), coverage_, explored_fraction_});
+}
+
+void Mission::measureExplored() {
+  ScopedCpuTimer timer(cpu_s_, "metrics");
+  const VolumetricMap& map = plugins_.map();
+  explored_fraction_ = plugins_.call("map", "state()", [&] {
+    return referee_->exploredFraction(
+        [&](const Vec3& p_W) { return map.state(p_W) == CellState::kFree; });
+  });
+}
+
+/// P_surf over the whole box, for inspection (planners run their own, local analyses).
+void Mission::writeLowConfidence(const fs::path& dir) {
+  SurfaceAnalysis analysis;
+  {
+    ScopedCpuTimer timer(cpu_s_, "analysis");
+    analysis = plugins_.call("analysis", "construction, setup() and analyze()", [&] {
+      auto analyzer = registry_.create<SurfaceAnalyzer>(config_.root.getPlugin("analysis"));
+      analyzer->setup();
+      return analyzer->analyze(reconstruction_, scene_.box_W, plugins_.surface().resolution());
+    });
+  }
+  if (analysis.status != SurfaceAnalysis::Status::kOk) {
+    log_.info("surface analysis at the end: {}", analysis.message);
+  }
+  writeSurfacePly(dir / "low_confidence.ply", analysis.low_confidence);
+  log_.info("low-confidence surface: {} of {} tentative samples", analysis.low_confidence.size(),
+            analysis.tentative.size());
+}
+
+RunMetrics Mission::metrics() {
+  RunMetrics r;
+  r.completion_time_s = flight_->timeS();
+  r.path_length_m = flight_->pathLengthM();
+  r.explored_free_fraction = explored_fraction_;
+  r.flight = flight_->counts();
+  r.terminated_by = termination_.by;
+  r.termination_message = termination_.message;
+  r.wall_time_s = wall_time_s_;
+  r.planner_calls = plan_calls_;
+  r.cpu_time_s = cpu_s_;
+  const Planner& planner = plugins_.planner();
+  for (const auto& [module, seconds] :
+       plugins_.call("planner", "moduleCpuTimes()", [&] { return planner.moduleCpuTimes(); }))
+    r.cpu_time_s["planner." + module] = seconds;
+  r.planner_statistics =
+      plugins_.call("planner", "statistics()", [&] { return planner.statistics(); });
+  r.seed = seed_;
+  r.planner = config_.root.getPlugin("planner").type;
+  r.scene = &scene_;
+  r.free_space = &referee_->freeSpace();
+  r.surface = &referee_->surface();
+  r.coverage = coverage_;
+  r.coverage_curve = coverage_curve_;
+  return r;
+}
+
+void Mission::writeResults() {
+  const fs::path dir = options_.out_dir;
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) {
+    throw ResultsFolderError("results folder '" + dir.string() +
+                             "': cannot be created: " + error.message());
+  }
+  // Until the new metrics.json lands, the folder must not pass for a
+  // complete result, old or new.
+  fs::remove(dir / "metrics.json");
+  const std::string metrics_text = metricsJsonText(metrics());
+  const ParamSet& run = config_.root.getSection("run");
+  writeFileAtomically(dir / "trajectory.csv",
+                      "t_s,x_m,y_m,z_m,yaw_rad\n" + flight_->trajectoryCsv());
+  writeFileAtomically(dir / "config.resolved.yaml",
+                      "# resolved config: every key, defaults filled in\n"
+                      "# seed: " +
+                          std::to_string(seed_) + "\n# git_revision: " + gitRevision() + "\n" +
+                          toYaml(config_.root));
+  if (!options_.config_text.empty()) writeFileAtomically(dir / "config.yaml", options_.config_text);
+  const Planner& planner = plugins_.planner();
+  writeFileAtomically(
+      dir / "planner_overlays.json",
+      overlaysJsonText(plugins_.call("planner", "overlays()", [&] { return planner.overlays(); })));
+  if (run.getBool("save_octomap")) {
+    const fs::path tmp = dir / ".octomap.bt.tmp";
+    plugins_.call("map", "save()", [&] { plugins_.map().save(tmp); });
+    fs::rename(tmp, dir / "octomap.bt");
+  } else {
+    fs::remove(dir / "octomap.bt");
+  }
+  writeSurfacePly(dir / "surface.ply", reconstruction_);
+  // The whole structure, uncropped, in W: what `surfscout report` draws (docs/reports.md).
+  writeMeshPly(dir / "scene_mesh.ply", scene_.mesh_W,
+               std::vector<Rgb>(scene_.mesh_W.vertices.size(), Rgb{170, 170, 170}));
+  if (run.getBool("analyze_at_end")) {
+    writeLowConfidence(dir);
+  } else {
+    fs::remove(dir / "low_confidence.ply");
+  }
+  if (options_.config_text.empty()) fs::remove(dir / "config.yaml");
+  log_.info("results written to {}", fs::absolute(dir).string());
+  writeFileAtomically(dir / "log.txt", log_.text());
+  writeFileAtomically(dir / "metrics.json", metrics_text);
+}
+
+}  // namespace
+
+void checkRunInputs(const LoadedConfig& config, const PluginHost& host) {
+  constructPlugins(config, host.registry());
+  buildScene(config.root.getSection("scene"));
+  loadRobot(config.root.getSection("robot"));
+}
+
+RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
+                         const RunOptions& options) {
+  checkResultsFolder(options.out_dir);
+  constructPlugins(config, host.registry());
+  Mission mission(config, host, options);
+  return mission.run();
+}
+
+}  // namespace surfscout

@@ -1,0 +1,80 @@
+#include "surfscout/sim/referee.hpp"
+
+#include "surfscout/sdk/timing.hpp"
+
+namespace surfscout {
+
+Referee::Referee(const Scene& scene, const RobotModel& robot, const SensorModel& sensor,
+                 const RefereeOptions& options, std::map<std::string, double>& cpu_s,
+                 MissionLog& log)
+    : options_(options) {
+  const Vec3& start = scene.start.p_W;
+  {
+    ScopedCpuTimer timer(cpu_s, "ground_truth");
+    free_space_ = computeFreeSpace(scene.mesh_W, scene.box_W, start, options.map_resolution_m,
+                                   options.min_passage_m);
+  }
+  if (!reachesBoxSidesOrTop(free_space_)) {
+    throw SceneError(fmt::format(
+        "scene.start = [{}, {}, {}]: inside the structure: the free space reachable from it "
+        "({:.1f} m^3) touches neither the sides nor the top of the box",
+        start.x(), start.y(), start.z(), free_space_.free_volume_m3));
+  }
+  log.info(
+      "ground truth: {:.1f} m^3 free and reachable, {:.1f} m^3 structure, {:.1f} m^3 "
+      "enclosed and {:.1f} m^3 behind passages too narrow for the robot (excluded)",
+      free_space_.free_volume_m3, free_space_.structure_volume_m3, free_space_.enclosed_volume_m3,
+      free_space_.inaccessible_volume_m3);
+  const double radius_m = options.start_free_radius_m;
+  start_cube_W_ = Aabb{start - Vec3::Constant(radius_m), start + Vec3::Constant(radius_m)};
+  checkStartFree(scene);
+  {
+    ScopedCpuTimer timer(cpu_s, "ground_truth");
+    surface_ = sampleSurface(scene.mesh_W, scene.box_W, options.surface_spacing_m);
+    computeObservability(surface_, scene.mesh_W, free_space_, sensor.max_range_m,
+                         sensor.min_range_m, viewElevations(sensor));
+  }
+  log.info("ground truth surface: {:.1f} m^2 in the box, {} points, {:.1f} % observable",
+           surface_.area_m2, surface_.points_W.size(), 100 * surface_.observable_share);
+  audit_ = std::make_unique<CollisionAudit>(scene.mesh_W, robot.collision);
+  if (audit_->collides(scene.start)) {
+    throw SceneError("scene.start: the robot at the start pose intersects the structure");
+  }
+}
+
+// The map declares the start cube free; the ground truth must agree.
+void Referee::checkStartFree(const Scene& scene) const {
+  // Map cells whose centre is in the cube reach half a cell beyond it.
+  const double half = 0.5 * options_.map_resolution_m;
+  const Aabb reach =
+      Aabb{start_cube_W_.min - Vec3::Constant(half), start_cube_W_.max + Vec3::Constant(half)}
+          .intersection(scene.box_W);
+  for (double x = reach.min.x(); x <= reach.max.x(); x += half) {
+    for (double y = reach.min.y(); y <= reach.max.y(); y += half) {
+      for (double z = reach.min.z(); z <= reach.max.z(); z += half) {
+        if (!free_space_.isFree(Vec3(x, y, z))) {
+          throw SceneError("scene.start: the structure lies within run.start_free_radius_m = " +
+                           std::to_string(options_.start_free_radius_m) +
+                           " m of the start; move the start or lower the radius");
+        }
+      }
+    }
+  }
+}
+
+bool Referee::stepCollides(const Pose4& from, const Pose4& to) const {
+  return audit_->segmentCollides(from, to, 0.5 * options_.map_resolution_m);
+}
+
+double Referee::exploredFraction(const std::function<bool(const Vec3&)>& is_known_free) const {
+  const std::size_t mapped = countMappedFree(free_space_, is_known_free);
+  return free_space_.free_count
+             ? static_cast<double>(mapped) / static_cast<double>(free_space_.free_count)
+             : 1.0;
+}
+
+CoverageResult Referee::coverage(const std::vector<SurfacePoint>& reconstruction_W) const {
+  return evaluateCoverage(surface_, reconstruction_W, options_.coverage_threshold_m);
+}
+
+}  // namespace surfscout

@@ -1,0 +1,91 @@
+#include "surfscout/sim/run_metrics.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "surfscout/sim/revision.hpp"
+
+namespace surfscout {
+namespace {
+
+using nlohmann::json;
+
+json sceneJson(const Scene& scene, const FreeSpaceGroundTruth& free_space) {
+  return json{{"name", scene.name},
+              {"triangles", scene.mesh_W.triangles.size()},
+              {"degenerate_removed", scene.cleanup.degenerate_removed},
+              {"duplicate_removed", scene.cleanup.duplicate_removed},
+              {"box_min_m", {scene.box_W.min.x(), scene.box_W.min.y(), scene.box_W.min.z()}},
+              {"box_max_m", {scene.box_W.max.x(), scene.box_W.max.y(), scene.box_W.max.z()}},
+              {"true_free_volume_m3", free_space.free_volume_m3},
+              {"structure_volume_m3", free_space.structure_volume_m3},
+              {"enclosed_volume_m3", free_space.enclosed_volume_m3},
+              {"inaccessible_volume_m3", free_space.inaccessible_volume_m3}};
+}
+
+json curveJson(const std::vector<CoveragePoint>& curve) {
+  json out = json::array();
+  for (const CoveragePoint& point : curve) {
+    out.push_back(json{{"t_s", point.t_s},
+                       {"surface_coverage", point.coverage.surface_coverage},
+                       {"observable_coverage", point.coverage.observable_coverage},
+                       {"avg_confidence", point.coverage.avg_confidence},
+                       {"explored_free_fraction", point.explored_free_fraction}});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string metricsJsonText(const RunMetrics& r) {
+  json metrics;
+  metrics["completion_time_s"] = r.completion_time_s;
+  metrics["path_length_m"] = r.path_length_m;
+  metrics["explored_free_fraction"] = r.explored_free_fraction;
+  metrics["collisions"] = r.flight.collisions;
+  metrics["rejected_segments"] = r.flight.rejected_segments;
+  metrics["aborted_segments"] = r.flight.aborted_segments;
+  metrics["escapes"] = r.flight.escapes;
+  metrics["terminated_by"] = r.terminated_by;
+  metrics["termination_message"] = r.termination_message;
+  metrics["wall_time_s"] = r.wall_time_s;
+  metrics["sim_to_wall_ratio"] = r.wall_time_s > 0 ? r.completion_time_s / r.wall_time_s : 0.0;
+  metrics["frames"] = r.flight.frames;
+  metrics["planner_calls"] = r.planner_calls;
+  metrics["cpu_time_s"] = r.cpu_time_s;
+  metrics["planner_statistics"] = r.planner_statistics;
+  metrics["seed"] = r.seed;
+  metrics["git_revision"] = gitRevision();
+  metrics["version"] = versionString();
+  metrics["scene"] = sceneJson(*r.scene, *r.free_space);
+  metrics["planner"] = r.planner;
+  metrics["surface_coverage"] = r.coverage.surface_coverage;
+  metrics["observable_coverage"] = r.coverage.observable_coverage;
+  metrics["observable_share"] = r.coverage.observable_share;
+  metrics["avg_confidence"] = r.coverage.avg_confidence;
+  metrics["confidence_histogram"] = r.coverage.confidence_histogram;
+  metrics["reconstructed_points"] = r.coverage.reconstructed_points;
+  metrics["ground_truth_points"] = r.coverage.gt_points;
+  metrics["ground_truth_area_m2"] = r.surface->area_m2;
+  metrics["coverage_curve"] = curveJson(r.coverage_curve);
+  return metrics.dump(2) + "\n";
+}
+
+std::string overlaysJsonText(const PlannerOverlays& overlays) {
+  json boxes = json::object();
+  for (const auto& [name, list] : overlays.boxes_W) {
+    json out = json::array();
+    for (const Aabb& b : list) {
+      out.push_back({b.min.x(), b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z()});
+    }
+    boxes[name] = std::move(out);
+  }
+  json points = json::object();
+  for (const auto& [name, list] : overlays.points_W) {
+    json out = json::array();
+    for (const Vec3& p : list) out.push_back({p.x(), p.y(), p.z()});
+    points[name] = std::move(out);
+  }
+  return json{{"boxes_W", boxes}, {"points_W", points}}.dump(1) + "\n";
+}
+
+}  // namespace surfscout

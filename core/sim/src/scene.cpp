@@ -1,0 +1,365 @@
+#include "surfscout/sim/scene.hpp"
+
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <algorithm>
+#include <array>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "surfscout/eval/ground_truth.hpp"
+#include "surfscout/sim/builtin_scenes.hpp"
+
+namespace surfscout {
+namespace {
+
+constexpr const char* kBuiltinPrefix = "builtin:";
+// The robot must be able to hover at the start: the Firefly's collision
+// geometry fits in a 0.5 m sphere.
+constexpr double kMinStartClearance_m = 0.5;
+constexpr double kDegenerateArea_m2 = 1e-12;
+// Vertices closer than this (after scaling and posing) are one vertex; float
+// positions of a 100 m scene are good to about 1e-5 m.
+constexpr double kWeldQuantum_m = 1e-5;
+
+std::string formatNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string formatList(const std::vector<double>& values) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    text += (i > 0 ? ", " : "") + formatNumber(values[i]);
+  }
+  return text + "]";
+}
+
+std::string formatPoint(const Vec3& p) {
+  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
+}
+
+std::string formatBox(const Aabb& box) {
+  return "[" + formatPoint(box.min) + ", " + formatPoint(box.max) + "]";
+}
+
+// A triangle soup in double precision, before cleanup.
+struct RawMesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where) {
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) throw SceneError(where + ": file does not exist");
+  if (!std::filesystem::is_regular_file(file, error)) {
+    throw SceneError(where + ": not a regular file");
+  }
+  Assimp::Importer importer;
+  // COLLADA declares its up axis and assimp would rotate Z-up data to Y-up;
+  // the data is kept as written and `up_axis` says how to read it. The
+  // <unit meter="..."> scale is applied by assimp's COLLADA loader.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // Non-finite coordinates are checked before post-processing: vertex joining
+  // compares positions and silently merges a NaN vertex into another one.
+  const aiScene* scene = importer.ReadFile(file.string(), 0);
+  if (scene == nullptr) {
+    throw SceneError(where + ": cannot read the mesh: " + importer.GetErrorString());
+  }
+  std::size_t polygons = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene->mMeshes[m];
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D& p = mesh.mVertices[v];
+      const Vec3 vertex(p.x, p.y, p.z);
+      if (!vertex.allFinite()) {
+        throw SceneError(where + ": vertex " + std::to_string(v) + " of mesh " + std::to_string(m) +
+                         " is not finite " + formatPoint(vertex));
+      }
+    }
+    // Some loaders (PLY) pass a face's indices through unchecked.
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      for (unsigned i = 0; i < face.mNumIndices; ++i) {
+        if (face.mIndices[i] >= mesh.mNumVertices) {
+          throw SceneError(where + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) +
+                           " uses vertex " + std::to_string(face.mIndices[i]) +
+                           ", but the mesh has " + std::to_string(mesh.mNumVertices) + " vertices");
+        }
+      }
+      if (face.mNumIndices >= 3) ++polygons;
+    }
+  }
+  // Without a polygon assimp's post-processing drops every mesh and reports
+  // "no output meshes", which does not say what is wrong with the file.
+  if (polygons == 0) throw SceneError(where + ": the mesh has no triangles");
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_PreTransformVertices);
+  if (scene == nullptr) {
+    throw SceneError(where + ": cannot process the mesh: " + importer.GetErrorString());
+  }
+  RawMesh raw;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene->mMeshes[m];
+    const int base = static_cast<int>(raw.vertices.size());
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      raw.vertices.emplace_back(mesh.mVertices[v].x, mesh.mVertices[v].y, mesh.mVertices[v].z);
+    }
+    // Point and line primitives carry no surface.
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      raw.triangles.push_back({base + static_cast<int>(face.mIndices[0]),
+                               base + static_cast<int>(face.mIndices[1]),
+                               base + static_cast<int>(face.mIndices[2])});
+    }
+  }
+  if (raw.triangles.empty()) throw SceneError(where + ": the mesh has no triangles");
+  return raw;
+}
+
+struct QuantizedHash {
+  std::size_t operator()(const std::array<long long, 3>& key) const {
+    std::size_t h = 0;
+    for (const long long k : key) h = h * 0x9E3779B97F4A7C15ull + std::hash<long long>{}(k);
+    return h;
+  }
+};
+
+// Welds vertices on a kWeldQuantum_m grid, then drops degenerate triangles and
+// repeats of a triangle already kept (same three welded vertices in any order:
+// coincident double-sided faces). Unused vertices are dropped.
+TriangleMesh cleanMesh(const RawMesh& raw, MeshCleanupReport& report) {
+  report.input_triangles = raw.triangles.size();
+  std::unordered_map<std::array<long long, 3>, int, QuantizedHash> weld;
+  std::vector<int> welded(raw.vertices.size());
+  std::vector<Vec3> positions;
+  for (std::size_t v = 0; v < raw.vertices.size(); ++v) {
+    const Vec3& p = raw.vertices[v];
+    const std::array<long long, 3> key{std::llround(p.x() / kWeldQuantum_m),
+                                       std::llround(p.y() / kWeldQuantum_m),
+                                       std::llround(p.z() / kWeldQuantum_m)};
+    const auto [it, inserted] = weld.try_emplace(key, static_cast<int>(positions.size()));
+    if (inserted) positions.push_back(p);
+    welded[v] = it->second;
+  }
+  TriangleMesh mesh;
+  std::vector<int> compact(positions.size(), -1);
+  std::unordered_set<std::array<long long, 3>, QuantizedHash> seen;
+  for (const auto& t : raw.triangles) {
+    const std::array<int, 3> ids{welded[t[0]], welded[t[1]], welded[t[2]]};
+    const Vec3& a = positions[ids[0]];
+    const Vec3& b = positions[ids[1]];
+    const Vec3& c = positions[ids[2]];
+    if (ids[0] == ids[1] || ids[1] == ids[2] || ids[0] == ids[2] ||
+        0.5 * (b - a).cross(c - a).norm() < kDegenerateArea_m2) {
+      ++report.degenerate_removed;
+      continue;
+    }
+    std::array<long long, 3> key{ids[0], ids[1], ids[2]};
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) {
+      ++report.duplicate_removed;
+      continue;
+    }
+    Eigen::Vector3i triangle;
+    for (int k = 0; k < 3; ++k) {
+      if (compact[ids[k]] < 0) {
+        compact[ids[k]] = static_cast<int>(mesh.vertices.size());
+        mesh.vertices.push_back(positions[ids[k]].cast<float>());
+      }
+      triangle[k] = compact[ids[k]];
+    }
+    mesh.triangles.push_back(triangle);
+  }
+  return mesh;
+}
+
+// Ericson, Real-Time Collision Detection, 5.1.5.
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a;
+  const Vec3 ac = c - a;
+  const Vec3 ap = p - a;
+  const double d1 = ab.dot(ap);
+  const double d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp);
+  const double d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp);
+  const double d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+double distanceToMesh(const TriangleMesh& mesh, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Vec3 q = closestPointOnTriangle(p, mesh.vertices[t[0]].cast<double>(),
+                                          mesh.vertices[t[1]].cast<double>(),
+                                          mesh.vertices[t[2]].cast<double>());
+    best = std::min(best, (q - p).norm());
+  }
+  return best;
+}
+
+// A list parameter whose length must be one of `sizes`.
+const std::vector<double>& listParam(const ParamSet& params, const std::string& key,
+                                     std::initializer_list<std::size_t> sizes,
+                                     const std::string& rule) {
+  const std::vector<double>& values = params.getList(key);
+  if (std::find(sizes.begin(), sizes.end(), values.size()) == sizes.end()) {
+    throw SceneError(params.owner + "." + key + " = " + formatList(values) + ": " + rule);
+  }
+  return values;
+}
+
+}  // namespace
+
+ParamSpecs sceneParamSpecs() {
+  ParamSpecs specs;
+  specs
+      .path("mesh", "builtin:quick",
+            "\"builtin:NAME\" (cathedral, plant, quick) or a mesh file (COLLADA, OBJ, STL, PLY, "
+            "AC3D); COLLADA <unit> is honoured, other formats are read as metres")
+      .real("scale", 1.0, 1e-6, 1000.0, "",
+            "factor applied to the mesh data (after any COLLADA <unit>), before yaw_rad and "
+            "position_m")
+      .list("position_m", {0, 0, 0}, 3, std::nullopt, std::nullopt, "m",
+            "translation of the mesh in W, applied last")
+      .real("yaw_rad", 0.0, -2.0 * std::numbers::pi, 2.0 * std::numbers::pi, "rad",
+            "rotation of the mesh about W's z axis, applied after scale")
+      .list("box_min_m", {}, 0, std::nullopt, std::nullopt, "m",
+            "min corner (x, y, z) of the exploration box V in W; [] = the builtin scene's box "
+            "(required for mesh files)")
+      .list("box_max_m", {}, 0, std::nullopt, std::nullopt, "m",
+            "max corner (x, y, z) of the exploration box V in W; [] = the builtin scene's box "
+            "(required for mesh files)")
+      .list("start", {}, 0, std::nullopt, std::nullopt, "m, m, m, rad",
+            "robot start (x, y, z, yaw) in W, inside the box and at least 0.5 m from the mesh; "
+            "[] = the builtin scene's start (required for mesh files)")
+      .text("up_axis", "z", {"z", "y"},
+            "up axis of the mesh file's data; y-up data is rotated so that its y becomes W's z "
+            "(mesh files only: builtin scenes are z-up)");
+  return specs;
+}
+
+Scene buildScene(const ParamSet& scene_params) {
+  const std::string& owner = scene_params.owner;
+  const std::string& mesh_value = scene_params.getString("mesh");
+  const std::string where = owner + ".mesh = '" + mesh_value + "'";
+  const auto fail = [&](const std::string& key, const std::string& value, const std::string& rule) {
+    return SceneError(owner + "." + key + " = " + value + ": " + rule + " (mesh '" + mesh_value +
+                      "')");
+  };
+  const double scale = scene_params.getDouble("scale");
+  const double yaw_rad = scene_params.getDouble("yaw_rad");
+  const std::string& up_axis = scene_params.getString("up_axis");
+  const std::vector<double>& position =
+      listParam(scene_params, "position_m", {3}, "needs 3 values (x, y, z)");
+  const std::vector<double>& box_min =
+      listParam(scene_params, "box_min_m", {0, 3}, "needs 3 values (x, y, z), or [] for a builtin");
+  const std::vector<double>& box_max =
+      listParam(scene_params, "box_max_m", {0, 3}, "needs 3 values (x, y, z), or [] for a builtin");
+  const std::vector<double>& start = listParam(
+      scene_params, "start", {0, 4}, "needs 4 values (x, y, z, yaw), or [] for a builtin");
+  if (box_min.empty() != box_max.empty()) {
+    throw fail(box_min.empty() ? "box_min_m" : "box_max_m", "[]",
+               "box_min_m and box_max_m must be given together");
+  }
+
+  Scene scene;
+  RawMesh raw;
+  if (mesh_value.starts_with(kBuiltinPrefix)) {
+    scene.name = mesh_value.substr(std::string(kBuiltinPrefix).size());
+    std::optional<BuiltinScene> builtin = makeBuiltinScene(scene.name);
+    if (!builtin) {
+      std::string known;
+      for (const std::string& name : builtinSceneNames())
+        known += (known.empty() ? "" : ", ") + name;
+      throw SceneError(where + ": unknown builtin scene (known: " + known + ")");
+    }
+    if (up_axis != "z") {
+      throw fail("up_axis", "'" + up_axis + "'",
+                 "builtin scenes are z-up; up_axis is for mesh files");
+    }
+    for (const Eigen::Vector3f& v : builtin->mesh.vertices)
+      raw.vertices.push_back(v.cast<double>());
+    for (const Eigen::Vector3i& t : builtin->mesh.triangles)
+      raw.triangles.push_back({t[0], t[1], t[2]});
+    scene.box_W = builtin->box_W;
+    scene.start = builtin->start;
+  } else {
+    const std::filesystem::path file(mesh_value);
+    if (box_min.empty()) throw fail("box_min_m", "[]", "required for a mesh file");
+    if (start.empty()) throw fail("start", "[]", "required for a mesh file");
+    scene.name = file.stem().string();
+    raw = readMeshFile(file, where);
+  }
+  if (!box_min.empty()) {
+    scene.box_W =
+        Aabb{Vec3(box_min[0], box_min[1], box_min[2]), Vec3(box_max[0], box_max[1], box_max[2])};
+  }
+  if (!start.empty()) scene.start = Pose4{Vec3(start[0], start[1], start[2]), start[3]};
+  if ((scene.box_W.max.array() <= scene.box_W.min.array()).any()) {
+    throw fail("box_max_m", formatPoint(scene.box_W.max),
+               "must exceed box_min_m " + formatPoint(scene.box_W.min) + " on every axis");
+  }
+
+  Eigen::Matrix3d to_z_up = Eigen::Matrix3d::Identity();
+  if (up_axis == "y") to_z_up = Eigen::AngleAxisd(0.5 * std::numbers::pi, Vec3::UnitX()).matrix();
+  const Eigen::Matrix3d linear =
+      Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()).matrix() * scale * to_z_up;
+  const Vec3 translation(position[0], position[1], position[2]);
+  for (Vec3& v : raw.vertices) v = linear * v + translation;
+
+  scene.mesh_W = cleanMesh(raw, scene.cleanup);
+  if (scene.mesh_W.triangles.empty()) {
+    throw SceneError(where + ": zero total area (all " +
+                     std::to_string(scene.cleanup.input_triangles) + " triangles are degenerate)");
+  }
+  const bool any_inside = std::any_of(
+      scene.mesh_W.triangles.begin(), scene.mesh_W.triangles.end(), [&](const Eigen::Vector3i& t) {
+        return triangleIntersectsBox(scene.mesh_W.vertices[t[0]].cast<double>(),
+                                     scene.mesh_W.vertices[t[1]].cast<double>(),
+                                     scene.mesh_W.vertices[t[2]].cast<double>(), scene.box_W);
+      });
+  if (!any_inside) {
+    throw fail("box_min_m", formatBox(scene.box_W),
+               "no triangle of the mesh (bounds " + formatBox(scene.mesh_W.bounds()) +
+                   ") lies inside the box");
+  }
+  const std::vector<double> start_values{scene.start.p_W.x(), scene.start.p_W.y(),
+                                         scene.start.p_W.z(), scene.start.yaw_rad};
+  if (!scene.box_W.contains(scene.start.p_W)) {
+    throw fail("start", formatList(start_values), "outside the box " + formatBox(scene.box_W));
+  }
+  const double clearance_m = distanceToMesh(scene.mesh_W, scene.start.p_W);
+  if (clearance_m < kMinStartClearance_m) {
+    throw fail("start", formatList(start_values),
+               "inside the structure or closer than " + formatNumber(kMinStartClearance_m) +
+                   " m to it (clearance " + formatNumber(clearance_m) + " m)");
+  }
+  return scene;
+}
+
+}  // namespace surfscout

@@ -1,1 +1,0 @@
-surfscout_add_plugin(surfscout_pattern SOURCES pattern_planner.cpp)

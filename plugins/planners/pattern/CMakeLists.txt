@@ -1,0 +1,1 @@
+surfscout_add_plugin(surfscout_pattern SOURCES src/pattern_planner.cpp)

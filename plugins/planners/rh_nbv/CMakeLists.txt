@@ -1,0 +1,1 @@
+surfscout_add_plugin(surfscout_rh_nbv SOURCES src/rh_nbv_planner.cpp)

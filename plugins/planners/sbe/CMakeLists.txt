@@ -1,0 +1,20 @@
+# Surface-based exploration (Song & Jo, ICRA 2018) and Online-INSP, the two
+# planners of the paper, from one toolkit: sectors (IV.A), clustering, dual
+# and primal sampling, tours with lazy path costs, frontier cover and
+# shortening (IV.D). The toolkit is a static library that links the sdk alone,
+# so the plugin, its tests and benchmarks share one build of it.
+file(GLOB SBE_TOOLKIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM SBE_TOOLKIT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/sbe_plugin.cpp)
+surfscout_add_plugin_library(surfscout_sbe_toolkit SOURCES ${SBE_TOOLKIT_SOURCES})
+target_include_directories(surfscout_sbe_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+surfscout_add_plugin(surfscout_sbe SOURCES src/sbe_plugin.cpp LIBRARIES surfscout_sbe_toolkit)
+
+if(SURFSCOUT_BUILD_TESTS)
+  foreach(test inspection_test sectors_test explorer_test)
+    surfscout_add_gtest(${test} SOURCES tests/${test}.cpp
+      LIBRARIES surfscout_sbe_toolkit surfscout_sim surfscout_testing
+      DEPENDS surfscout_sbe surfscout_two_opt surfscout_gtsp_two_opt surfscout_nlopt_refined
+              surfscout_rrt surfscout_octomap surfscout_fcl)
+  endforeach()
+endif()

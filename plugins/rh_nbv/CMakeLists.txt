@@ -1,1 +1,0 @@
-surfscout_add_plugin(surfscout_rh_nbv SOURCES rh_nbv_planner.cpp)

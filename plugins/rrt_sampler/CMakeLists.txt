@@ -1,1 +1,0 @@
-surfscout_add_plugin(surfscout_rrt_sampler SOURCES rrt_sampler.cpp)

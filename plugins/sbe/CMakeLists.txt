@@ -1,1 +1,0 @@
-surfscout_add_plugin(surfscout_sbe SOURCES sbe_plugin.cpp inspection_explorer.cpp)

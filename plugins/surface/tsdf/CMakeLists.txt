@@ -1,0 +1,18 @@
+# The volume (src/tsdf_volume.*) is apart from its plugin adapter, so that the
+# benchmark can count its voxel updates directly.
+surfscout_add_plugin(surfscout_tsdf
+  SOURCES src/tsdf_volume.cpp src/tsdf_surface_model.cpp)
+
+if(SURFSCOUT_BUILD_TESTS)
+  surfscout_add_gtest(tsdf_test SOURCES tests/tsdf_test.cpp
+                      LIBRARIES surfscout_host DEPENDS surfscout_tsdf)
+endif()
+# Only the benchmark links Open3D (its reference TSDF); the plugin links the sdk alone.
+find_package(Open3D)
+if(SURFSCOUT_BUILD_BENCHMARKS AND Open3D_FOUND)
+  surfscout_add_benchmark(tsdf_benchmark SOURCES benchmarks/tsdf_benchmark.cpp src/tsdf_volume.cpp
+    LIBRARIES surfscout_sdk benchmark::benchmark Open3D::Open3D)
+  target_include_directories(tsdf_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+elseif(SURFSCOUT_BUILD_BENCHMARKS)
+  message(STATUS "tsdf_benchmark: Open3D not found (Debian: libopen3d-dev), not built")
+endif()

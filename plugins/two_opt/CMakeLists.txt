@@ -1,1 +1,0 @@
-surfscout_add_plugin(surfscout_two_opt SOURCES two_opt.cpp)

@@ -1,2 +1,0 @@
-# Sensor plugins.
-add_subdirectory(depth_camera)
