@@ -3,27 +3,28 @@
 set(test_plugins test_good test_abi_mismatch test_missing_register test_throwing_register
     test_duplicate_rrt test_bad_interface test_builtin_clash test_throwing_sampler
     test_default_cycle test_printing_register)
-set(all_plugins surfscout_octomap surfscout_fcl surfscout_tsdf surfscout_poisson
-    surfscout_depth_camera surfscout_rrt surfscout_ompl_rrt surfscout_two_opt surfscout_gtsp_two_opt
-    surfscout_nlopt_refined surfscout_rh_nbv surfscout_pattern surfscout_sbe)
 
 foreach(entry
     "ply_test surfscout_sdk"
     "tour_test surfscout_sdk"
     "plugin_host_test surfscout_host"
     "config_test surfscout_host"
-    "ground_truth_test surfscout_sim"
-    "evaluation_test surfscout_sim"
+    "ground_truth_test surfscout_sim surfscout_testing"
+    "evaluation_test surfscout_sim surfscout_testing"
     "scene_test surfscout_sim"
     "robot_test surfscout_sim"
     "collision_audit_test surfscout_sim"
+    "flight_test surfscout_sim"
+    "stop_rules_test surfscout_sim"
+    "referee_test surfscout_sim surfscout_testing"
+    "error_report_test surfscout_experiments"
     "sweep_test surfscout_experiments"
     "eval_command_test surfscout_cli")
   separate_arguments(entry)
   list(GET entry 0 name)
-  list(GET entry 1 library)
-  surfscout_add_gtest(${name} SOURCES ${name}.cpp LIBRARIES ${library}
-                      DEPENDS ${test_plugins} ${all_plugins})
+  list(SUBLIST entry 1 -1 libraries)
+  surfscout_add_gtest(${name} SOURCES ${name}.cpp LIBRARIES ${libraries}
+                      DEPENDS ${test_plugins})
   target_compile_definitions(${name} PRIVATE SURFSCOUT_TEST_PLUGIN_DIR="${SURFSCOUT_TEST_PLUGIN_DIR}")
 endforeach()
 

@@ -11,33 +11,15 @@
 #include "surfscout/eval/ground_truth.hpp"
 #include "surfscout/sdk/random.hpp"
 #include "surfscout/sim/scene.hpp"
+#include "surfscout/testing/meshes.hpp"
 
 namespace surfscout {
 namespace {
 
+using conformance::addCube;
+
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-// Closed axis-aligned cube surface, 12 triangles, outward (or inward when
-// `inward`: the inside faces of a hollow box).
-void addCube(TriangleMesh& mesh, const Vec3& min, const Vec3& max, bool inward = false) {
-  const int base = static_cast<int>(mesh.vertices.size());
-  for (int k = 0; k < 8; ++k) {
-    mesh.vertices.emplace_back((k & 1) ? max.x() : min.x(), (k & 2) ? max.y() : min.y(),
-                               (k & 4) ? max.z() : min.z());
-  }
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    if (inward) {
-      mesh.triangles.emplace_back(base + f[0], base + f[2], base + f[1]);
-      mesh.triangles.emplace_back(base + f[0], base + f[3], base + f[2]);
-    } else {
-      mesh.triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
-      mesh.triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
-    }
-  }
-}
 
 // The parallelogram a, b, c, d as triangles abc and cda, whose sampling
 // lattices (anchored at a along ab, at c along cd) line up when the sides are

@@ -1,4 +1,6 @@
-#include "surfscout/experiments/sweep.hpp"
+#include "surfscout/experiments/sweep_file.hpp"
+#include "surfscout/experiments/sweep_plan.hpp"
+#include "surfscout/experiments/sweep_runs.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

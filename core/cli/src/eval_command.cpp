@@ -1,4 +1,5 @@
 #include "surfscout/cli/eval_command.hpp"
+#include "surfscout/sdk/format.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -35,16 +36,6 @@ constexpr double kMaxGroundTruthPoints = 2.5e8;
 // that holds any real mesh and a start far above it.
 constexpr double kPlaceholderHalfSize_m = 1e7;
 constexpr double kPlaceholderStartZ_m = 9e6;
-
-using surfscout::cli::formatNumber;
-
-std::string formatPoint(const Vec3& p) {
-  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
-}
-
-std::string formatBox(const Aabb& box) {
-  return "[" + formatPoint(box.min) + ", " + formatPoint(box.max) + "]";
-}
 
 void requireFinite(const std::vector<double>& values, const std::string& flag) {
   for (const double v : values) {

@@ -10,12 +10,13 @@
 #include <utility>
 #include <vector>
 
-#include "surfscout/cli/config_commands.hpp"
 #include "surfscout/cli/eval_command.hpp"
 #include "surfscout/cli/plugins_command.hpp"
 #include "surfscout/cli/report_command.hpp"
+#include "surfscout/cli/run_command.hpp"
 #include "surfscout/cli/sweep_command.hpp"
 #include "surfscout/cli/tour_command.hpp"
+#include "surfscout/cli/validate_command.hpp"
 #include "surfscout/host/error_report.hpp"
 #include "surfscout/sim/mission.hpp"
 

@@ -1,4 +1,5 @@
 #include "surfscout/eval/ground_truth.hpp"
+#include "surfscout/sdk/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,16 +18,6 @@ constexpr std::uint8_t kReached = 2;
 // never drops a voxel the exact test would accept; the test itself decides.
 constexpr double kCandidateSlack = 1e-9;
 constexpr double kMaxVoxels = 2147483648.0;
-
-std::string formatPoint(const Vec3& p) {
-  std::ostringstream out;
-  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return out.str();
-}
-
-std::string formatBox(const Aabb& box) {
-  return "[" + formatPoint(box.min) + ", " + formatPoint(box.max) + "]";
-}
 
 // True when `axis` separates the triangle (relative to the box centre) from
 // the box [-half, half]. A zero axis never separates.

@@ -1,4 +1,5 @@
 #include "surfscout/sdk/params.hpp"
+#include "surfscout/sdk/format.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -7,12 +8,6 @@
 
 namespace surfscout {
 namespace {
-
-std::string formatNumber(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 std::string rangeText(const ParamSpec& spec) {
   // An integer's bounds in full: "9.0072e+15" does not tell where 2^53 ends.

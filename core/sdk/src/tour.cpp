@@ -129,6 +129,125 @@ std::optional<std::string> checkTour(const TourProblem& problem, const std::vect
   return std::nullopt;
 }
 
+namespace {
+
+/// Held–Karp over the candidate nodes of a well-formed problem of 2 to
+/// kMaxExactClusters clusters (a fixed start or end is the only candidate of
+/// its cluster): dp[mask][a] is the cheapest path through the clusters of
+/// `mask` ending at candidate a.
+class HeldKarp {
+ public:
+  HeldKarp(const TourProblem& problem, const std::vector<std::vector<int>>& candidates)
+      : problem_(problem), m_(static_cast<int>(candidates.size())) {
+    for (int c = 0; c < m_; ++c) {
+      for (int v : candidates[c]) {
+        nodes_.push_back(v);
+        cluster_of_.push_back(c);
+      }
+    }
+    k_ = static_cast<int>(nodes_.size());
+    w_.assign(static_cast<std::size_t>(k_) * k_, kInf);
+    for (int a = 0; a < k_; ++a) {
+      for (int b = 0; b < k_; ++b) {
+        if (cluster_of_[a] != cluster_of_[b]) w_[a * k_ + b] = problem.cost(nodes_[a], nodes_[b]);
+      }
+    }
+    full_ = (std::size_t{1} << m_) - 1;
+    dp_.resize((full_ + 1) * k_);
+    parent_.resize((full_ + 1) * k_);
+    last_is_end_ = problem.end && !(problem.closed && !problem.start);
+  }
+
+  /// Closed tours are rooted in one cluster (a cycle has no first node); with
+  /// only an end fixed, rooting at the end and rotating it last keeps the rule
+  /// "the last node before the return is `end`". Open tours without a fixed
+  /// start have no root.
+  std::vector<int> roots(const std::vector<std::vector<int>>& candidates) const {
+    std::vector<int> roots;
+    if (problem_.start) {
+      roots = {local(*problem_.start)};
+    } else if (problem_.closed && problem_.end) {
+      roots = {local(*problem_.end)};
+    } else if (problem_.closed) {
+      int smallest = 0;
+      for (int c = 1; c < m_; ++c) {
+        if (candidates[c].size() < candidates[smallest].size()) smallest = c;
+      }
+      for (int v : candidates[smallest]) roots.push_back(local(v));
+    }
+    return roots;
+  }
+
+  /// The best tour from `root` (any node when none), kept when it beats the
+  /// best so far.
+  void run(std::optional<int> root) {
+    std::fill(dp_.begin(), dp_.end(), kInf);
+    std::fill(parent_.begin(), parent_.end(), -1);
+    for (int a = 0; a < k_; ++a) {
+      if (!root || a == *root) dp_[bit(a) * k_ + a] = 0;
+    }
+    for (std::size_t mask = 1; mask <= full_; ++mask) relaxFrom(mask);
+    for (int a = 0; a < k_; ++a) {
+      if (last_is_end_ && nodes_[a] != *problem_.end) continue;
+      const double total = dp_[full_ * k_ + a] + (problem_.closed ? w_[a * k_ + *root] : 0.0);
+      if (total >= best_) continue;
+      best_ = total;
+      best_order_ = pathEndingAt(a);
+    }
+  }
+
+  std::vector<int>& bestOrder() { return best_order_; }
+
+ private:
+  std::size_t bit(int a) const { return std::size_t{1} << cluster_of_[a]; }
+  int local(int node) const {
+    return static_cast<int>(std::find(nodes_.begin(), nodes_.end(), node) - nodes_.begin());
+  }
+
+  void relaxFrom(std::size_t mask) {
+    for (int a = 0; a < k_; ++a) {
+      const double d = dp_[mask * k_ + a];
+      if (!(mask & bit(a)) || d == kInf) continue;
+      for (int b = 0; b < k_; ++b) {
+        if (mask & bit(b)) continue;
+        const std::size_t next = (mask | bit(b)) * k_ + b;
+        if (d + w_[a * k_ + b] < dp_[next]) {
+          dp_[next] = d + w_[a * k_ + b];
+          parent_[next] = a;
+        }
+      }
+    }
+  }
+
+  std::vector<int> pathEndingAt(int a) const {
+    std::vector<int> order;
+    std::size_t mask = full_;
+    for (int at = a; at >= 0;) {
+      order.push_back(nodes_[at]);
+      const int previous = parent_[mask * k_ + at];
+      mask ^= bit(at);
+      at = previous;
+    }
+    std::reverse(order.begin(), order.end());
+    return order;
+  }
+
+  const TourProblem& problem_;
+  int m_;
+  int k_ = 0;
+  std::vector<int> nodes_;       // the candidate nodes, the states
+  std::vector<int> cluster_of_;  // per candidate
+  std::vector<double> w_;        // k x k costs, kInf within a cluster
+  std::size_t full_ = 0;
+  std::vector<double> dp_;
+  std::vector<int> parent_;
+  bool last_is_end_ = false;
+  double best_ = kInf;
+  std::vector<int> best_order_;
+};
+
+}  // namespace
+
 TourResult solveExactly(const TourProblem& problem) {
   TourResult result;
   if (auto error = checkProblem(problem)) {
@@ -150,96 +269,19 @@ TourResult solveExactly(const TourProblem& problem) {
   const auto owner = ownerOf(candidates, problem.num_nodes);
   if (problem.start) candidates[owner[*problem.start]] = {*problem.start};
   if (problem.end) candidates[owner[*problem.end]] = {*problem.end};
-
-  // Only candidate nodes are states; `local` numbers them.
-  std::vector<int> nodes;
-  std::vector<int> cluster_of;
-  for (int c = 0; c < m; ++c) {
-    for (int v : candidates[c]) {
-      nodes.push_back(v);
-      cluster_of.push_back(c);
-    }
-  }
-  const int k = static_cast<int>(nodes.size());
-  const auto local = [&](int node) {
-    return static_cast<int>(std::find(nodes.begin(), nodes.end(), node) - nodes.begin());
-  };
   if (m == 1) {
-    result.order = {nodes.front()};
+    result.order = {candidates.front().front()};
     result.cost = tourCost(problem, result.order);
     return result;
   }
-  std::vector<double> w(static_cast<std::size_t>(k) * k, kInf);
-  for (int a = 0; a < k; ++a) {
-    for (int b = 0; b < k; ++b) {
-      if (cluster_of[a] != cluster_of[b]) w[a * k + b] = problem.cost(nodes[a], nodes[b]);
-    }
-  }
-
-  // Closed tours are rooted in one cluster (a cycle has no first node); with
-  // only an end fixed, rooting at the end and rotating it last keeps the rule
-  // "the last node before the return is `end`".
-  std::vector<int> roots;
-  if (problem.start) {
-    roots = {local(*problem.start)};
-  } else if (problem.closed && problem.end) {
-    roots = {local(*problem.end)};
-  } else if (problem.closed) {
-    int smallest = 0;
-    for (int c = 1; c < m; ++c) {
-      if (candidates[c].size() < candidates[smallest].size()) smallest = c;
-    }
-    for (int v : candidates[smallest]) roots.push_back(local(v));
-  }
-  const bool last_is_end = problem.end && !(problem.closed && !problem.start);
-
-  const std::size_t full = (std::size_t{1} << m) - 1;
-  std::vector<double> dp((full + 1) * k);
-  std::vector<int> parent((full + 1) * k);
-  const auto bit = [&](int a) { return std::size_t{1} << cluster_of[a]; };
-  double best = kInf;
-  std::vector<int> best_order;
-  const auto run = [&](std::optional<int> root) {
-    std::fill(dp.begin(), dp.end(), kInf);
-    std::fill(parent.begin(), parent.end(), -1);
-    for (int a = 0; a < k; ++a) {
-      if (!root || a == *root) dp[bit(a) * k + a] = 0;
-    }
-    for (std::size_t mask = 1; mask <= full; ++mask) {
-      for (int a = 0; a < k; ++a) {
-        const double d = dp[mask * k + a];
-        if (!(mask & bit(a)) || d == kInf) continue;
-        for (int b = 0; b < k; ++b) {
-          if (mask & bit(b)) continue;
-          const std::size_t next = (mask | bit(b)) * k + b;
-          if (d + w[a * k + b] < dp[next]) {
-            dp[next] = d + w[a * k + b];
-            parent[next] = a;
-          }
-        }
-      }
-    }
-    for (int a = 0; a < k; ++a) {
-      if (last_is_end && nodes[a] != *problem.end) continue;
-      const double total = dp[full * k + a] + (problem.closed ? w[a * k + *root] : 0.0);
-      if (total >= best) continue;
-      best = total;
-      best_order.clear();
-      std::size_t mask = full;
-      for (int at = a; at >= 0;) {
-        best_order.push_back(nodes[at]);
-        const int previous = parent[mask * k + at];
-        mask ^= bit(at);
-        at = previous;
-      }
-      std::reverse(best_order.begin(), best_order.end());
-    }
-  };
+  HeldKarp held_karp(problem, candidates);
+  const std::vector<int> roots = held_karp.roots(candidates);
   if (roots.empty()) {
-    run(std::nullopt);
+    held_karp.run(std::nullopt);
   } else {
-    for (int root : roots) run(root);
+    for (int root : roots) held_karp.run(root);
   }
+  std::vector<int>& best_order = held_karp.bestOrder();
   if (problem.closed && problem.end && !problem.start) {
     std::rotate(best_order.begin(), best_order.begin() + 1, best_order.end());
   }

@@ -1,4 +1,5 @@
 #include "surfscout/sim/scene.hpp"
+#include "surfscout/sdk/format.hpp"
 
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -28,28 +29,6 @@ constexpr double kDegenerateArea_m2 = 1e-12;
 // Vertices closer than this (after scaling and posing) are one vertex; float
 // positions of a 100 m scene are good to about 1e-5 m.
 constexpr double kWeldQuantum_m = 1e-5;
-
-std::string formatNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-std::string formatList(const std::vector<double>& values) {
-  std::string text = "[";
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    text += (i > 0 ? ", " : "") + formatNumber(values[i]);
-  }
-  return text + "]";
-}
-
-std::string formatPoint(const Vec3& p) {
-  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
-}
-
-std::string formatBox(const Aabb& box) {
-  return "[" + formatPoint(box.min) + ", " + formatPoint(box.max) + "]";
-}
 
 // A triangle soup in double precision, before cleanup.
 struct RawMesh {

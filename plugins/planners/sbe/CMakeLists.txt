@@ -11,8 +11,14 @@ target_include_directories(surfscout_sbe_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_D
 surfscout_add_plugin(surfscout_sbe SOURCES src/sbe_plugin.cpp LIBRARIES surfscout_sbe_toolkit)
 
 if(SURFSCOUT_BUILD_TESTS)
-  foreach(test inspection_test sectors_test explorer_test)
-    surfscout_add_gtest(${test} SOURCES tests/${test}.cpp
+  # The toolkit's tests share the hand-made worlds of tests/toolkit_fixtures.
+  set(SBE_TOOLKIT_TESTS sampling_test lazy_tour_test frontier_cover_test)
+  foreach(test ${SBE_TOOLKIT_TESTS} sectors_test explorer_test)
+    set(sources tests/${test}.cpp)
+    if(test IN_LIST SBE_TOOLKIT_TESTS)
+      list(APPEND sources tests/toolkit_fixtures.cpp)
+    endif()
+    surfscout_add_gtest(${test} SOURCES ${sources}
       LIBRARIES surfscout_sbe_toolkit surfscout_sim surfscout_testing
       DEPENDS surfscout_sbe surfscout_two_opt surfscout_gtsp_two_opt surfscout_nlopt_refined
               surfscout_rrt surfscout_octomap surfscout_fcl)

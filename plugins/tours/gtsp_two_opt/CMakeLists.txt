@@ -1,4 +1,5 @@
-surfscout_add_plugin(surfscout_gtsp_two_opt SOURCES src/gtsp_two_opt.cpp)
+surfscout_add_plugin(surfscout_gtsp_two_opt
+  SOURCES src/gtsp_frame.cpp src/gtsp_search.cpp src/gtsp_moves.cpp src/gtsp_two_opt.cpp)
 
 if(SURFSCOUT_BUILD_TESTS)
   # Both local-search solvers (two_opt and gtsp_two_opt) against exact optima.

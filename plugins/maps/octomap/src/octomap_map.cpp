@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "surfscout/sdk/format.hpp"
 #include "surfscout/sdk/interfaces/volumetric_map.hpp"
 #include "surfscout/sdk/lifecycle.hpp"
 #include "surfscout/sdk/plugin_api.hpp"
@@ -25,12 +26,6 @@ using octomap::OcTreeKey;
 octomap::point3d toPoint(const Vec3& p) {
   return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
                           static_cast<float>(p.z()));
-}
-
-std::string describe(const Aabb& box) {
-  std::ostringstream out;
-  out << "[" << box.min.transpose() << "] .. [" << box.max.transpose() << "]";
-  return out.str();
 }
 
 /// Inclusive range of finest-level keys whose cell centres lie in a box. Ints,
@@ -163,12 +158,12 @@ class OctomapMap final : public VolumetricMap {
     OcTreeKey ignored;
     if (box_W.empty() || !tree_.coordToKeyChecked(toPoint(box_W.min), ignored) ||
         !tree_.coordToKeyChecked(toPoint(box_W.max), ignored)) {
-      throw std::invalid_argument("OctomapMap::setup(): box " + describe(box_W) +
+      throw std::invalid_argument("OctomapMap::setup(): box " + formatBox(box_W) +
                                   " is empty or exceeds the octree's coordinate range");
     }
     box_keys_ = centreKeyRange(tree_, box_W);
     if (box_keys_.empty()) {
-      throw std::invalid_argument("OctomapMap::setup(): box " + describe(box_W) +
+      throw std::invalid_argument("OctomapMap::setup(): box " + formatBox(box_W) +
                                   " contains no cell centre at resolution " +
                                   std::to_string(tree_.getResolution()) + " m");
     }

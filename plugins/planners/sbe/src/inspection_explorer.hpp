@@ -5,19 +5,35 @@
 // IV.B, then fly a local inspection path towards it (Algorithm 2), replanned
 // whenever more than θ_front new frontier cells appeared.
 //
+// The local path is built from the toolkit of this folder, through the core
+// interfaces (VolumetricMap, CollisionChecker, TourSolver, SensorModel) alone:
+//   surface part   clusterSurfacePoints -> sampleCoverRegion (dual sampling)
+//                  -> planSurfaceTour (GTSP)
+//   frontier part  dropCoveredFrontiers -> primalSampleCover (streaming set
+//                  cover) -> orderViews (TSP) -> shortenPath (Englot & Hover)
+// docs/inspection.md lists the parameters and the approximations.
+//
 // plan() hands out one waypoint of the current local path per call, so the
 // run loop integrates the measurements of every leg before the planner decides
-// whether to replan.
+// whether to replan. The member functions are defined by topic: the lifecycle
+// and plan() in inspection_explorer.cpp, the goal search in explorer_goals.cpp,
+// the inspection targets in explorer_targets.cpp, the local path in
+// explorer_replan.cpp.
+#include <cstddef>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
-#include "inspection.hpp"
+#include "clustering.hpp"
+#include "explorer_params.hpp"
+#include "path_cost.hpp"
 #include "sectors.hpp"
+#include "surface_region.hpp"
 #include "surfscout/sdk/interfaces/planner.hpp"
 #include "surfscout/sdk/interfaces/sampler.hpp"
 #include "surfscout/sdk/interfaces/surface_analyzer.hpp"
@@ -27,46 +43,6 @@
 #include "surfscout/sdk/timing.hpp"
 
 namespace surfscout {
-
-struct ExplorerOptions {
-  bool use_sectors = true;  // IV.A; off for online_insp and the ablation
-  bool use_surface = true;  // IV.C + the surface part of IV.D; off likewise
-  Vec3 sector_size_m{10, 10, 5};
-  SectorGraphOptions sector_graph;
-  double lambda = 0.5;  // 1/m
-  int goal_tree_nodes = 40;
-  int max_goal_tree_nodes = 160;
-  double sampler_budget_s = 5.0;
-  double min_gain_m3 = 0.5;
-  double global_min_gain_m3 = 5.0;  // goals after the sector order is exhausted
-  double surface_gain_m3_per_point = 0.5;
-  bool structure_first = true;             // sectors with mapped structure lead the order
-  bool visit_passed_sectors = false;       // visited = held the robot at any waypoint
-  bool drop_free_tentative_points = true;  // P_surf keeps no point the map knows is free
-  int surface_goal_clusters = 20;
-  int surface_goal_samples = 3;
-  int front_threshold = 100;  // θ_front
-  double surface_region_distance_m = 1.0;
-  double frontier_point_spacing_m = 1.5;
-  double local_region_m = 16.0;
-  double inspection_margin_m = 5.0;
-  double goal_tolerance_m = 0.05;
-  int relocation_candidates = 12;
-  double relocation_lambda = 0.05;  // 1/m
-  double relocation_spacing_m = 2.0;
-  int done_after_empty_goals = 3;
-  double tour_budget_s = 30.0;
-  ClusteringOptions clustering;
-  DualSamplingOptions dual;
-  PrimalSamplingOptions primal;
-  PathCostOptions path_cost;
-};
-
-/// Reads the options from a ParamSet built from explorerParamSpecs(with_*)
-/// (keys that a variant does not declare keep the ExplorerOptions default).
-ExplorerOptions explorerOptions(const ParamSet& params, bool with_sectors, bool with_surface);
-/// The parameters of a variant, each declared once here.
-ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface);
 
 class InspectionExplorer final : public Planner {
  public:
@@ -90,41 +66,78 @@ class InspectionExplorer final : public Planner {
     std::vector<Vec3> surface_targets_W;  // low-confidence clusters its gain counted
     std::vector<Pose4> branch;            // tree path from where it was chosen; empty if none
   };
-  /// The surface-containing region of IV (Algorithm 1, DivideParts): points
-  /// within a distance of an occupied cell, answered from a hash grid of the
-  /// occupied cell centres with cells of that distance.
-  class SurfaceRegion {
-   public:
-    SurfaceRegion() = default;
-    SurfaceRegion(const std::vector<Vec3>& occupied_W, double distance_m);
-    bool contains(const Vec3& p_W) const;
-
-   private:
-    std::uint64_t bin(const Vec3& p_W) const;
-    double distance_m_ = 1.0;
-    std::unordered_map<std::uint64_t, std::vector<Vec3>> bins_;
-  };
-
-  GoalOutcome chooseGoal(const Pose4& q_curr, std::string& message);
   struct GoalSearch {
     std::optional<Goal> goal;  // none: nothing in the region is worth flying to
     bool stuck = false;        // the tree could not grow from q_curr at all
     std::string message;
   };
+  /// The sector order of a goal choice (IV.A): the unvisited sectors from the
+  /// current one, with the metric closure of the sector graph.
+  struct SectorPlan {
+    int current = -1;  // the sector holding q_curr, -1 outside every sector
+    std::vector<int> order;
+    std::vector<std::vector<double>> distances;
+  };
+  /// What the gain of a goal candidate (Eq. 1) is measured in.
+  struct GainQuery {
+    Aabb region_W;
+    std::optional<Vec3> toward_W;      // the next sector's vertex: D_E is the distance to it
+    double min_gain_m3 = 0;            // candidates that see less are not worth flying to
+    std::vector<std::size_t> targets;  // goal_clusters_ inside region_W
+  };
+  struct GoalCandidate {
+    Pose4 q;
+    double score = 0;
+    bool in_tree = true;  // else a dual sample: reachability still unchecked
+    std::vector<std::size_t> seen;
+    std::size_t node = 0;  // its tree node, when in_tree
+  };
+  /// The surface part of a local path (Algorithm 2, lines 1-4): the clusters
+  /// its views cover (one per view), the views and the tour through them.
+  struct SurfacePart {
+    std::vector<SurfaceCluster> clusters;
+    std::vector<Pose4> views;
+    std::vector<Pose4> path;
+  };
+  /// The frontier part (Algorithm 2, lines 5-6) before the tour: the frontier
+  /// cells, the points of them no surface view sees, and their primal views.
+  struct FrontierPart {
+    std::vector<Vec3> cells;
+    std::vector<Vec3> frontiers;
+    std::vector<Pose4> views;
+  };
+
+  // Goals (explorer_goals.cpp).
+  GoalOutcome chooseGoal(const Pose4& q_curr, std::string& message);
+  /// Sets goal_ to a goal towards the first sector of the order that has one;
+  /// false (with the sampler's message) when the tree cannot grow at all.
+  bool sectorGoal(const Pose4& q_curr, std::string& stuck_message);
+  SectorPlan planSectors(const Pose4& q_curr);
   GoalSearch goalInRegion(const Pose4& q_curr, const Aabb& gain_region_W,
                           const std::optional<Vec3>& toward_W, double min_gain_m3);
+  /// Appends the candidate q, reached over distance_m, to `out` with its score
+  /// (Eq. 1), unless it sees less than query.min_gain_m3.
+  void scoreCandidate(const Pose4& q, double distance_m, bool in_tree, const GainQuery& query,
+                      std::vector<GoalCandidate>& out) const;
+  /// Scored views of the nearest low-confidence clusters of the query.
+  std::vector<GoalCandidate> surfaceGoalCandidates(const Pose4& q_curr, const GainQuery& query);
+  Goal goalOf(const GoalCandidate& candidate, const SampleTree& tree, const Pose4& q_curr);
   /// The best reachable frontier view seeing at least min_gain_m3, if any.
   std::optional<Goal> relocationGoal(const Pose4& q_curr, double min_gain_m3);
+  /// A free body position (unknown blocked) in the box at most a few cells
+  /// from anchor_W, nearest rings first.
+  std::optional<Vec3> freePositionNear(const Vec3& anchor_W) const;
   Aabb inspectionRegion(const Pose4& q_curr, const Pose4& q_goal) const;
-  bool replan(const Pose4& q_curr);
+  /// Clusters of P_surf around q_curr not yet inspected, for the goal gain.
+  void updateGoalClusters(const Pose4& q_curr);
+
+  // Targets (explorer_targets.cpp).
   /// The local cube of the surface analysis around q_curr, clipped to the box.
   Aabb localRegion(const Pose4& q_curr) const;
   /// P_surf of region_W, restricted to the surface-containing region.
   std::vector<SurfacePoint> lowConfidence(const Aabb& region_W);
   std::vector<SurfacePoint> analyzeLowConfidence(const Aabb& region_W);
   std::vector<SurfaceCluster> surfaceClusters(const Pose4& q_curr, const Aabb& r_search_W);
-  /// Clusters of P_surf around q_curr not yet inspected, for the goal gain.
-  void updateGoalClusters(const Pose4& q_curr);
   /// seesSurfacePoint for a cluster, at θ_min-inc.
   bool sees(const Pose4& q, const SurfaceCluster& cluster) const;
   /// Frontier cells of the region outside the surface-containing part.
@@ -134,6 +147,17 @@ class InspectionExplorer final : public Planner {
   /// one cell per bin (the one nearest the bin's mean).
   std::vector<Vec3> frontierPoints(const std::vector<Vec3>& cells_W) const;
   std::uint64_t keyOf(const Vec3& p_W) const;
+
+  // The local path (explorer_replan.cpp).
+  bool replan(const Pose4& q_curr);
+  SurfacePart surfacePart(const Pose4& q_curr, PathCost& cost);
+  FrontierPart frontierPart(const SurfacePart& surface);
+  /// shortenPath on the toured waypoints, keeping every cluster and frontier
+  /// point some waypoint sees in view.
+  std::vector<Pose4> shortened(const std::vector<Pose4>& waypoints,
+                               const std::vector<SurfaceCluster>& clusters,
+                               const std::vector<Vec3>& frontiers) const;
+
   bool reached(const Pose4& a, const Pose4& b) const;
 
   std::string name_;

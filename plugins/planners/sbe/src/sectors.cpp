@@ -76,6 +76,96 @@ class CoarseGrid {
   Index dims_ = Index::Zero();
 };
 
+/// The coarse cells holding an occupied map cell; the sectors of graph that
+/// hold one get has_structure. One map query per coarse layer bounds the
+/// memory of cells() on big boxes.
+std::vector<bool> blockedCells(const VolumetricMap& map, const Aabb& bounds, const CoarseGrid& grid,
+                               SectorGraph& graph) {
+  std::vector<bool> blocked(static_cast<std::size_t>(grid.size()), false);
+  for (int z = 0; z < grid.dims().z(); ++z) {
+    Aabb layer = bounds;
+    layer.min.z() = bounds.min.z() + z * graph.cell_size_m;
+    layer.max.z() = std::min(bounds.max.z(), layer.min.z() + graph.cell_size_m);
+    for (const MapCell& cell : map.cells(layer)) {
+      if (cell.state != CellState::kOccupied) continue;
+      blocked[grid.flat(grid.indexOf(cell.center_W))] = true;
+      // By the fine cell, not its coarse cell: a coarse cell can straddle two
+      // layers of sectors, and structure just below a layer's floor would
+      // count in the empty layer above it.
+      const int s = findSector(graph.sectors, bounds.max, cell.center_W);
+      if (s >= 0) graph.sectors[s].has_structure = true;
+    }
+  }
+  return blocked;
+}
+
+/// Adds the free coarse cells to graph as vertices with their face
+/// neighbours; returns the vertex of each cell, -1 for blocked ones.
+std::vector<int> addVertices(const CoarseGrid& grid, const std::vector<bool>& blocked,
+                             SectorGraph& graph) {
+  std::vector<int> vertex_of(static_cast<std::size_t>(grid.size()), -1);
+  std::vector<int> cell_of_vertex;
+  for (int f = 0; f < grid.size(); ++f) {
+    if (blocked[f]) continue;
+    vertex_of[f] = static_cast<int>(graph.vertices_W.size());
+    graph.vertices_W.push_back(grid.box(grid.unflat(f)).center());
+    cell_of_vertex.push_back(f);
+  }
+  graph.neighbours.resize(graph.vertices_W.size());
+  for (std::size_t v = 0; v < graph.vertices_W.size(); ++v) {
+    const Index i = grid.unflat(cell_of_vertex[v]);
+    for (int a = 0; a < 3; ++a) {
+      for (int sign : {-1, 1}) {
+        Index j = i;
+        j[a] += sign;
+        if (grid.inside(j) && vertex_of[grid.flat(j)] >= 0) {
+          graph.neighbours[v].push_back(vertex_of[grid.flat(j)]);
+        }
+      }
+    }
+  }
+  return vertex_of;
+}
+
+/// Fills vertex_W, has_free and sector_vertex of the sectors of graph from
+/// their member cells.
+void placeSectorVertices(const Aabb& bounds, const CoarseGrid& grid,
+                         const std::vector<int>& vertex_of, SectorGraph& graph) {
+  // Members of a sector: the coarse cells whose centre it contains; a sector
+  // thinner than a cell that contains no centre takes the cell of its own centre.
+  std::vector<std::vector<int>> members(graph.sectors.size());
+  for (int f = 0; f < grid.size(); ++f) {
+    const int s = findSector(graph.sectors, bounds.max, grid.box(grid.unflat(f)).center());
+    if (s >= 0) members[s].push_back(f);
+  }
+  for (std::size_t s = 0; s < graph.sectors.size(); ++s) {
+    if (members[s].empty())
+      members[s].push_back(grid.flat(grid.indexOf(graph.sectors[s].box_W.center())));
+    Vec3 mean = Vec3::Zero();
+    int free_cells = 0;
+    for (int f : members[s]) {
+      if (vertex_of[f] < 0) continue;
+      mean += graph.vertices_W[vertex_of[f]];
+      ++free_cells;
+    }
+    Sector& sector = graph.sectors[s];
+    sector.has_free = free_cells > 0;
+    sector.vertex_W = sector.box_W.center();
+    if (!sector.has_free) continue;
+    mean /= free_cells;
+    double best = kInf;
+    for (int f : members[s]) {
+      if (vertex_of[f] < 0) continue;
+      const double d = (graph.vertices_W[vertex_of[f]] - mean).squaredNorm();
+      if (d < best) {
+        best = d;
+        graph.sector_vertex[s] = vertex_of[f];
+      }
+    }
+    sector.vertex_W = graph.vertices_W[graph.sector_vertex[s]];
+  }
+}
+
 }  // namespace
 
 std::vector<Sector> makeSectors(const Aabb& box_W, const Vec3& sector_size_m) {
@@ -147,79 +237,9 @@ SectorGraph buildSectorGraph(const VolumetricMap& map, const std::vector<Sector>
   graph.cell_size_m = adjacencyCellSize(map.resolution(), options.adjacency_resolution_m);
   const Aabb bounds = boundsOf(sectors);
   const CoarseGrid grid(bounds, graph.cell_size_m);
-
-  // One map query per coarse layer bounds the memory of cells() on big boxes.
-  std::vector<bool> blocked(static_cast<std::size_t>(grid.size()), false);
-  for (int z = 0; z < grid.dims().z(); ++z) {
-    Aabb layer = bounds;
-    layer.min.z() = bounds.min.z() + z * graph.cell_size_m;
-    layer.max.z() = std::min(bounds.max.z(), layer.min.z() + graph.cell_size_m);
-    for (const MapCell& cell : map.cells(layer)) {
-      if (cell.state != CellState::kOccupied) continue;
-      blocked[grid.flat(grid.indexOf(cell.center_W))] = true;
-      // By the fine cell, not its coarse cell: a coarse cell can straddle two
-      // layers of sectors, and structure just below a layer's floor would
-      // count in the empty layer above it.
-      const int s = findSector(sectors, bounds.max, cell.center_W);
-      if (s >= 0) graph.sectors[s].has_structure = true;
-    }
-  }
-
-  std::vector<int> vertex_of(static_cast<std::size_t>(grid.size()), -1);
-  std::vector<int> cell_of_vertex;
-  for (int f = 0; f < grid.size(); ++f) {
-    if (blocked[f]) continue;
-    vertex_of[f] = static_cast<int>(graph.vertices_W.size());
-    graph.vertices_W.push_back(grid.box(grid.unflat(f)).center());
-    cell_of_vertex.push_back(f);
-  }
-  graph.neighbours.resize(graph.vertices_W.size());
-  for (std::size_t v = 0; v < graph.vertices_W.size(); ++v) {
-    const Index i = grid.unflat(cell_of_vertex[v]);
-    for (int a = 0; a < 3; ++a) {
-      for (int sign : {-1, 1}) {
-        Index j = i;
-        j[a] += sign;
-        if (grid.inside(j) && vertex_of[grid.flat(j)] >= 0) {
-          graph.neighbours[v].push_back(vertex_of[grid.flat(j)]);
-        }
-      }
-    }
-  }
-
-  // Members of a sector: the coarse cells whose centre it contains; a sector
-  // thinner than a cell that contains no centre takes the cell of its own centre.
-  std::vector<std::vector<int>> members(sectors.size());
-  for (int f = 0; f < grid.size(); ++f) {
-    const int s = findSector(sectors, bounds.max, grid.box(grid.unflat(f)).center());
-    if (s >= 0) members[s].push_back(f);
-  }
-  for (std::size_t s = 0; s < sectors.size(); ++s) {
-    if (members[s].empty())
-      members[s].push_back(grid.flat(grid.indexOf(sectors[s].box_W.center())));
-    Vec3 mean = Vec3::Zero();
-    int free_cells = 0;
-    for (int f : members[s]) {
-      if (vertex_of[f] < 0) continue;
-      mean += graph.vertices_W[vertex_of[f]];
-      ++free_cells;
-    }
-    Sector& sector = graph.sectors[s];
-    sector.has_free = free_cells > 0;
-    sector.vertex_W = sector.box_W.center();
-    if (!sector.has_free) continue;
-    mean /= free_cells;
-    double best = kInf;
-    for (int f : members[s]) {
-      if (vertex_of[f] < 0) continue;
-      const double d = (graph.vertices_W[vertex_of[f]] - mean).squaredNorm();
-      if (d < best) {
-        best = d;
-        graph.sector_vertex[s] = vertex_of[f];
-      }
-    }
-    sector.vertex_W = graph.vertices_W[graph.sector_vertex[s]];
-  }
+  const std::vector<bool> blocked = blockedCells(map, bounds, grid, graph);
+  const std::vector<int> vertex_of = addVertices(grid, blocked, graph);
+  placeSectorVertices(bounds, grid, vertex_of, graph);
   return graph;
 }
 

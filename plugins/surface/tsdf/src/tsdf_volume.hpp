@@ -11,6 +11,10 @@
 // methods may run concurrently with each other. Results never depend on the
 // number of threads or their timing: every voxel's update is a function of the
 // frame and the voxel alone, and outputs are assembled in block-index order.
+//
+// Sources: tsdf_volume.cpp (construction, lookup), tsdf_integration.cpp,
+// tsdf_extraction.cpp, tsdf_mesh.cpp; tsdf_volume_internal.hpp holds their
+// shared helpers.
 
 #include <array>
 #include <cstddef>
@@ -74,9 +78,10 @@ class TsdfVolume {
   /// beyond the lattice's integer range.
   TsdfVolume(const TsdfConfig& config, const Aabb& box_W);
 
-  /// Fuses one frame by projective integration (tsdf_volume.cpp: touchedBlocks,
-  /// VoxelProjector; docs/surface-model.md). Throws std::invalid_argument on a
-  /// frame whose pixel count or focal lengths do not fit its intrinsics.
+  /// Fuses one frame by projective integration (tsdf_integration.cpp:
+  /// touchedBlocks, VoxelProjector; docs/surface-model.md). Throws
+  /// std::invalid_argument on a frame whose pixel count or focal lengths do
+  /// not fit its intrinsics.
   IntegrationStats integrate(const DepthImage& frame);
 
   /// Zero crossings along voxel edges inside region_W, in block-index order.

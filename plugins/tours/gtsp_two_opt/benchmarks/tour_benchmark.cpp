@@ -27,7 +27,10 @@
 #include <thread>
 #include <vector>
 
-#include "inspection.hpp"
+#include "clustering.hpp"
+#include "dual_sampling.hpp"
+#include "lazy_tour.hpp"
+#include "path_cost.hpp"
 #include "surfscout/host/config.hpp"
 #include "surfscout/host/plugin_host.hpp"
 #include "surfscout/sdk/interfaces/tour_solver.hpp"
@@ -148,6 +151,11 @@ void printRow(const std::string& set, const std::string& solver, const Stats& s)
             << " | " << std::setprecision(2) << s.sum_ms / s.count << " | " << s.timeouts << " |\n";
 }
 
+/// A row for a solver that returned kInvalid for the set's problems.
+void printRejected(const std::string& set, const std::string& solver) {
+  std::cout << "| " << set << " | " << solver << " | rejects this problem kind |||||\n";
+}
+
 std::string machine() {
   utsname u{};
   uname(&u);
@@ -163,6 +171,135 @@ std::string machine() {
   out << cpu << ", " << std::thread::hardware_concurrency() << " hardware threads, " << u.sysname
       << " " << u.release;
   return out.str();
+}
+
+/// The title, the machine and the settings, and the head of the main table.
+void printHeader(double reference_s) {
+  std::cout << "# tour_benchmark\n\nmachine: " << machine() << "\nseed " << kSeed
+            << ", solvers with default parameters and a " << kSolverBudgetS
+            << " s budget; gap = (cost - reference) / reference.\nreference of the 100-200 node "
+               "rows: gtsp_two_opt with unbounded restarts for "
+            << reference_s << " s" << (reference_s < 10 ? " (SURFSCOUT_BENCH_FULL=1: 10 s)" : "")
+            << ".\n\n";
+  std::cout << "| set | solver | instances | = ref | mean gap % | max gap % | ms/solve | "
+               "timeouts |\n|---|---|---|---|---|---|---|---|\n";
+}
+
+/// Section 1: small random instances against Held-Karp.
+void smallInstanceRows(const surfscout::Registry& registry,
+                       const std::vector<std::string>& solvers) {
+  Rng rng(kSeed);
+  std::vector<Case> tsp;
+  std::vector<Case> gtsp;
+  for (int k = 0; k < 40; ++k) {
+    tsp.push_back(randomCase(rng, 6 + static_cast<int>(rng.index(7)), 0, k));
+    const int clusters = 5 + static_cast<int>(rng.index(8));
+    gtsp.push_back(randomCase(rng, clusters * 3, clusters, k));
+  }
+  for (const auto& [set, cases] :
+       {std::pair{"TSP 6-12 nodes vs Held-Karp", &tsp},
+        std::pair{"GTSP 5-12 clusters (3 nodes avg) vs Held-Karp", &gtsp}}) {
+    std::vector<double> exact;
+    for (const Case& c : *cases) exact.push_back(surfscout::solveExactly(c.problem).cost);
+    for (const auto& name : solvers) {
+      auto solver = make(registry, name);
+      Stats stats;
+      bool rejected = false;
+      for (std::size_t k = 0; k < cases->size(); ++k) {
+        const Run r = run(*solver, (*cases)[k].problem, kSolverBudgetS);
+        if (r.result.status == TourStatus::kInvalid) {
+          rejected = true;
+          break;
+        }
+        stats.add(r, exact[k]);
+      }
+      if (rejected) {
+        printRejected(set, name);
+      } else {
+        printRow(set, name, stats);
+      }
+    }
+  }
+}
+
+/// Section 2: medium random instances against a long iterated local search of
+/// `reference_s` seconds.
+void mediumInstanceRows(const surfscout::Registry& registry,
+                        const std::vector<std::string>& solvers, double reference_s) {
+  Rng rng(kSeed + 1);
+  std::vector<Case> cases;
+  for (int k = 0; k < 3; ++k) {
+    cases.push_back(randomCase(rng, 100 + 50 * k, 0, k));
+    cases.push_back(randomCase(rng, 100 + 50 * k, (100 + 50 * k) / 5, k));
+  }
+  // The 200-cluster GTSP: 600 nodes, 3 per cluster on average.
+  const std::size_t large = cases.size();
+  cases.push_back(randomCase(rng, 600, 200, 3));
+  auto reference = make(registry, "gtsp_two_opt", 10'000'000);
+  std::vector<double> reference_cost;
+  for (const Case& c : cases) {
+    reference_cost.push_back(run(*reference, c.problem, reference_s).result.cost);
+  }
+  for (const auto& name : solvers) {
+    auto solver = make(registry, name);
+    Stats tsp_stats;
+    Stats gtsp_stats;
+    Stats large_stats;
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const Run r = run(*solver, cases[k].problem, kSolverBudgetS);
+      if (r.result.status == TourStatus::kInvalid) continue;
+      Stats& bucket = k == large                          ? large_stats
+                      : cases[k].problem.clusters.empty() ? tsp_stats
+                                                          : gtsp_stats;
+      bucket.add(r, reference_cost[k]);
+    }
+    std::ostringstream set;
+    set << "TSP 100-200 nodes vs " << reference_s << " s ILS";
+    printRow(set.str(), name, tsp_stats);
+    set.str("");
+    set << "GTSP 100-200 nodes / 20-40 clusters vs " << reference_s << " s ILS";
+    if (gtsp_stats.count > 0) {
+      printRow(set.str(), name, gtsp_stats);
+    } else {
+      printRejected(set.str(), name);
+    }
+    if (large_stats.count > 0) {
+      set.str("");
+      set << "GTSP 600 nodes / 200 clusters vs " << reference_s << " s ILS";
+      printRow(set.str(), name, large_stats);
+    }
+  }
+}
+
+/// Section 3: the GTSP-LIB instances against their reported optima, five
+/// seeds each (a note instead when the library is absent).
+void gtspLibRows(const surfscout::Registry& registry, const std::vector<std::string>& solvers) {
+  const std::filesystem::path library = std::filesystem::path(SURFSCOUT_SHARED_DIR) / "gtsplib";
+  const bool has_library = std::filesystem::exists(library);
+  for (const char* file : {"39rat195.gtsp", "107si535.gtsp"}) {
+    if (!has_library) break;
+    const auto instance = surfscout::readTsplib(library / file);
+    for (const auto& name : solvers) {
+      Stats stats;
+      for (std::uint64_t seed = 0; seed < 5; ++seed) {
+        auto choice = surfscout::defaultChoice(registry, TourSolver::kInterfaceName, name);
+        auto solver = registry.create<TourSolver>(choice);
+        solver->setup(Rng(kSeed + seed));
+        const Run r = run(*solver, instance.problem, kSolverBudgetS);
+        if (r.result.status == TourStatus::kInvalid) break;
+        stats.add(r, *instance.reported_optimum);
+      }
+      const std::string set = instance.name + " (optimum " +
+                              std::to_string(static_cast<long long>(*instance.reported_optimum)) +
+                              ", 5 seeds)";
+      if (stats.count > 0) {
+        printRow(set, name, stats);
+      } else {
+        printRejected(set, name);
+      }
+    }
+  }
+  if (!has_library) std::cout << "\nGTSP-LIB skipped: " << library << " is absent.\n";
 }
 
 /// A building in a mapped 20 x 20 x 10 m box and the sample sets of clusters
@@ -318,127 +455,10 @@ int main() {
   const char* full = std::getenv("SURFSCOUT_BENCH_FULL");
   const double reference_s = full && std::string(full) == "1" ? 10.0 : 2.0;
 
-  std::cout << "# tour_benchmark\n\nmachine: " << machine() << "\nseed " << kSeed
-            << ", solvers with default parameters and a " << kSolverBudgetS
-            << " s budget; gap = (cost - reference) / reference.\nreference of the 100-200 node "
-               "rows: gtsp_two_opt with unbounded restarts for "
-            << reference_s << " s" << (reference_s < 10 ? " (SURFSCOUT_BENCH_FULL=1: 10 s)" : "")
-            << ".\n\n";
-  std::cout << "| set | solver | instances | = ref | mean gap % | max gap % | ms/solve | "
-               "timeouts |\n|---|---|---|---|---|---|---|---|\n";
-
-  // 1. Small instances against Held-Karp.
-  {
-    Rng rng(kSeed);
-    std::vector<Case> tsp;
-    std::vector<Case> gtsp;
-    for (int k = 0; k < 40; ++k) {
-      tsp.push_back(randomCase(rng, 6 + static_cast<int>(rng.index(7)), 0, k));
-      const int clusters = 5 + static_cast<int>(rng.index(8));
-      gtsp.push_back(randomCase(rng, clusters * 3, clusters, k));
-    }
-    for (const auto& [set, cases] :
-         {std::pair{"TSP 6-12 nodes vs Held-Karp", &tsp},
-          std::pair{"GTSP 5-12 clusters (3 nodes avg) vs Held-Karp", &gtsp}}) {
-      std::vector<double> exact;
-      for (const Case& c : *cases) exact.push_back(surfscout::solveExactly(c.problem).cost);
-      for (const auto& name : solvers) {
-        auto solver = make(registry, name);
-        Stats stats;
-        bool rejected = false;
-        for (std::size_t k = 0; k < cases->size(); ++k) {
-          const Run r = run(*solver, (*cases)[k].problem, kSolverBudgetS);
-          if (r.result.status == TourStatus::kInvalid) {
-            rejected = true;
-            break;
-          }
-          stats.add(r, exact[k]);
-        }
-        if (rejected) {
-          std::cout << "| " << set << " | " << name << " | rejects this problem kind |||||\n";
-        } else {
-          printRow(set, name, stats);
-        }
-      }
-    }
-  }
-
-  // 2. Medium instances against a long iterated local search.
-  {
-    Rng rng(kSeed + 1);
-    std::vector<Case> cases;
-    for (int k = 0; k < 3; ++k) {
-      cases.push_back(randomCase(rng, 100 + 50 * k, 0, k));
-      cases.push_back(randomCase(rng, 100 + 50 * k, (100 + 50 * k) / 5, k));
-    }
-    // The 200-cluster GTSP: 600 nodes, 3 per cluster on average.
-    const std::size_t large = cases.size();
-    cases.push_back(randomCase(rng, 600, 200, 3));
-    auto reference = make(registry, "gtsp_two_opt", 10'000'000);
-    std::vector<double> reference_cost;
-    for (const Case& c : cases) {
-      reference_cost.push_back(run(*reference, c.problem, reference_s).result.cost);
-    }
-    for (const auto& name : solvers) {
-      auto solver = make(registry, name);
-      Stats tsp_stats;
-      Stats gtsp_stats;
-      Stats large_stats;
-      for (std::size_t k = 0; k < cases.size(); ++k) {
-        const Run r = run(*solver, cases[k].problem, kSolverBudgetS);
-        if (r.result.status == TourStatus::kInvalid) continue;
-        Stats& bucket = k == large                          ? large_stats
-                        : cases[k].problem.clusters.empty() ? tsp_stats
-                                                            : gtsp_stats;
-        bucket.add(r, reference_cost[k]);
-      }
-      std::ostringstream set;
-      set << "TSP 100-200 nodes vs " << reference_s << " s ILS";
-      printRow(set.str(), name, tsp_stats);
-      set.str("");
-      set << "GTSP 100-200 nodes / 20-40 clusters vs " << reference_s << " s ILS";
-      if (gtsp_stats.count > 0) {
-        printRow(set.str(), name, gtsp_stats);
-      } else {
-        std::cout << "| " << set.str() << " | " << name << " | rejects this problem kind |||||\n";
-      }
-      if (large_stats.count > 0) {
-        set.str("");
-        set << "GTSP 600 nodes / 200 clusters vs " << reference_s << " s ILS";
-        printRow(set.str(), name, large_stats);
-      }
-    }
-  }
-
-  // 3. GTSP-LIB against the reported optima, five seeds each.
-  const std::filesystem::path library = std::filesystem::path(SURFSCOUT_SHARED_DIR) / "gtsplib";
-  const bool has_library = std::filesystem::exists(library);
-  for (const char* file : {"39rat195.gtsp", "107si535.gtsp"}) {
-    if (!has_library) break;
-    const auto instance = surfscout::readTsplib(library / file);
-    for (const auto& name : solvers) {
-      Stats stats;
-      for (std::uint64_t seed = 0; seed < 5; ++seed) {
-        auto choice = surfscout::defaultChoice(registry, TourSolver::kInterfaceName, name);
-        auto solver = registry.create<TourSolver>(choice);
-        solver->setup(Rng(kSeed + seed));
-        const Run r = run(*solver, instance.problem, kSolverBudgetS);
-        if (r.result.status == TourStatus::kInvalid) break;
-        stats.add(r, *instance.reported_optimum);
-      }
-      const std::string set = instance.name + " (optimum " +
-                              std::to_string(static_cast<long long>(*instance.reported_optimum)) +
-                              ", 5 seeds)";
-      if (stats.count > 0) {
-        printRow(set, name, stats);
-      } else {
-        std::cout << "| " << set << " | " << name << " | rejects this problem kind |||||\n";
-      }
-    }
-  }
-  if (!has_library) std::cout << "\nGTSP-LIB skipped: " << library << " is absent.\n";
-
-  // 4. Inspection instances.
+  printHeader(reference_s);
+  smallInstanceRows(registry, solvers);
+  mediumInstanceRows(registry, solvers, reference_s);
+  gtspLibRows(registry, solvers);
   inspectionTable(registry);
   return 0;
 }

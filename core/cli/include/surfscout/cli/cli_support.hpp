@@ -1,6 +1,7 @@
 #pragma once
 // What the surfscout subcommands share: plugin loading for commands that
-// print to stdout, number checks for flags, how numbers appear in messages.
+// print to stdout, --set overrides, number checks for flags, how numbers
+// appear in messages.
 // Errors and exit codes are the host's (surfscout/host/error_report.hpp).
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -9,13 +10,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "surfscout/host/config.hpp"
 #include "surfscout/host/error_report.hpp"
 #include "surfscout/host/plugin_host.hpp"
 #include "surfscout/sdk/errors.hpp"
+#include "surfscout/sdk/format.hpp"
 #include "surfscout/sdk/registry.hpp"
 
 namespace surfscout::cli {
@@ -51,11 +56,13 @@ inline void requireCleanLoad(const PluginHost& host) {
   throw RegistryError(message);
 }
 
-/// The shortest text of a number as a user typed it (default stream format).
-inline std::string formatNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
+/// The --set options of `validate` and `run` as overrides, the --seed last.
+inline std::vector<Override> parseOverrides(const std::vector<std::string>& sets,
+                                            std::optional<long long> seed) {
+  std::vector<Override> overrides;
+  for (const auto& s : sets) overrides.push_back(parseOverride(s));
+  if (seed) overrides.push_back({"seed", std::to_string(*seed)});
+  return overrides;
 }
 
 /// CLI11 check: a whole number in [min, max], written in digits. CLI11's own

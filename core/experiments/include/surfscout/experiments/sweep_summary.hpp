@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "surfscout/experiments/sweep.hpp"
+#include "surfscout/experiments/sweep_runs.hpp"
 
 namespace surfscout {
 

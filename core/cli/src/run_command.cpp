@@ -1,4 +1,4 @@
-#include "surfscout/cli/config_commands.hpp"
+#include "surfscout/cli/run_command.hpp"
 
 #include <unistd.h>
 
@@ -16,14 +16,6 @@
 namespace surfscout {
 namespace {
 
-std::vector<Override> parseOverrides(const std::vector<std::string>& sets,
-                                     std::optional<long long> seed) {
-  std::vector<Override> overrides;
-  for (const auto& s : sets) overrides.push_back(parseOverride(s));
-  if (seed) overrides.push_back({"seed", std::to_string(*seed)});
-  return overrides;
-}
-
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
   std::stringstream text;
@@ -32,13 +24,6 @@ std::string readFile(const std::string& path) {
 }
 
 }  // namespace
-
-CLI::App* addValidateSubcommand(CLI::App& app, ValidateOptions& options) {
-  auto* validate = app.add_subcommand("validate", "Check a config without running it");
-  validate->add_option("config", options.config, "Experiment config (YAML)")->required();
-  validate->add_option("--set", options.sets, "Override a key: a.b.c=VALUE (repeatable)");
-  return validate;
-}
 
 CLI::App* addRunSubcommand(CLI::App& app, RunCommandOptions& options) {
   auto* run = app.add_subcommand("run", "Run one exploration and write its results folder");
@@ -51,26 +36,11 @@ CLI::App* addRunSubcommand(CLI::App& app, RunCommandOptions& options) {
   return run;
 }
 
-int runValidateCommand(const ValidateOptions& options) {
-  PluginHost host;
-  host.loadDefaultPaths();
-  cli::requireCleanLoad(host);
-  const auto config =
-      loadConfig(options.config, parseOverrides(options.sets, {}), experimentSchema(), host);
-  checkRunInputs(config, host);
-  const auto& root = config.root;
-  std::cout << options.config << ": OK (planner " << root.getPlugin("planner").type << ", map "
-            << root.getPlugin("map").type << ", sensor " << root.getPlugin("sensor").type
-            << ", scene " << root.getSection("scene").getString("mesh") << ", seed "
-            << root.getInt("seed") << ")\n";
-  return 0;
-}
-
 int runRunCommand(const RunCommandOptions& options) {
   PluginHost host;
   host.loadDefaultPaths();
   cli::requireCleanLoad(host);
-  const auto config = loadConfig(options.config, parseOverrides(options.sets, options.seed),
+  const auto config = loadConfig(options.config, cli::parseOverrides(options.sets, options.seed),
                                  experimentSchema(), host);
   RunOptions run;
   run.out_dir = options.out_dir;

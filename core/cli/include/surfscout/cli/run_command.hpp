@@ -1,7 +1,5 @@
 #pragma once
-// `surfscout validate` and `surfscout run`: one experiment config, checked
-// or flown. Both read the config the same way (its --set overrides, the
-// default plugin paths, which must load cleanly).
+// `surfscout run`: one exploration, its results folder written when it ends.
 
 #include <CLI/CLI.hpp>
 
@@ -11,11 +9,6 @@
 
 namespace surfscout {
 
-struct ValidateOptions {
-  std::string config;
-  std::vector<std::string> sets;
-};
-
 struct RunCommandOptions {
   std::string config;
   std::vector<std::string> sets;
@@ -24,12 +17,7 @@ struct RunCommandOptions {
   bool no_progress = false;
 };
 
-CLI::App* addValidateSubcommand(CLI::App& app, ValidateOptions& options);
 CLI::App* addRunSubcommand(CLI::App& app, RunCommandOptions& options);
-
-/// Validates the whole tree, constructs every plugin it chooses and checks
-/// the scene and robot; prints one OK line. Throws what those throw.
-int runValidateCommand(const ValidateOptions& options);
 
 /// Runs the exploration and writes its results folder. Returns 0, or 1 when
 /// the collision audit counted a colliding step (the results are written);

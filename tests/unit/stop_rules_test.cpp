@@ -1,0 +1,75 @@
+// The stop rules and the measurement schedule on their own (SPEC §5).
+#include "surfscout/sim/stop_rules.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+namespace surfscout {
+namespace {
+
+ParamSet runSection(double max_time_s, double fraction, long long max_failures) {
+  ParamSet run;
+  run.owner = "run";
+  run.values["max_time_s"] = max_time_s;
+  run.values["stop_explored_fraction"] = fraction;
+  run.values["max_consecutive_plan_failures"] = max_failures;
+  return run;
+}
+
+PlanResult planOf(PlanStatus status, std::string message = "") {
+  PlanResult plan;
+  plan.status = status;
+  plan.message = std::move(message);
+  return plan;
+}
+
+TEST(StopRules, ExploredShareThenTimeLimitBeforeAPlan) {
+  const StopRules rules(runSection(100, 0.9, 3));
+  EXPECT_FALSE(rules.beforePlan(10, 0.5));
+  const auto explored = rules.beforePlan(200, 0.9);  // both rules hold: the share is named
+  ASSERT_TRUE(explored);
+  EXPECT_EQ(explored->by, "explored_fraction");
+  EXPECT_EQ(explored->message, "mapped 90.0 % of the true free space");
+  const auto late = rules.beforePlan(100, 0.89);
+  ASSERT_TRUE(late);
+  EXPECT_EQ(late->by, "time_limit");
+}
+
+TEST(StopRules, APlannerThatIsDoneEndsTheRun) {
+  const StopRules rules(runSection(100, 0.9, 3));
+  EXPECT_FALSE(rules.onPlan(planOf(PlanStatus::kPath)));
+  EXPECT_FALSE(rules.onPlan(planOf(PlanStatus::kFailed)));
+  const auto done = rules.onPlan(planOf(PlanStatus::kDone, "nothing left"));
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->by, "planner_done");
+  EXPECT_EQ(done->message, "nothing left");
+}
+
+TEST(StopRules, PlansWithoutMotionInARowEndTheRunAndMotionResetsTheCount) {
+  StopRules rules(runSection(100, 0.9, 3));
+  const PlanResult failed = planOf(PlanStatus::kFailed, "no goal");
+  EXPECT_FALSE(rules.afterMotion(false, failed));
+  EXPECT_FALSE(rules.afterMotion(false, failed));
+  EXPECT_FALSE(rules.afterMotion(true, planOf(PlanStatus::kPath)));
+  EXPECT_FALSE(rules.afterMotion(false, failed));
+  EXPECT_FALSE(rules.afterMotion(false, failed));
+  const auto stop = rules.afterMotion(false, failed);
+  ASSERT_TRUE(stop);
+  EXPECT_EQ(stop->by, "planner_failed");
+  EXPECT_EQ(stop->message, "no executable motion in 3 plans in a row; last: no goal");
+}
+
+TEST(Schedule, DueFromItsFirstTimeThenAnIntervalAfterEachMeasurement) {
+  Schedule schedule(0, 20);
+  EXPECT_TRUE(schedule.due(0));
+  schedule.taken(3);
+  EXPECT_FALSE(schedule.due(22.9));
+  EXPECT_TRUE(schedule.due(23));
+  Schedule later(300, 300);
+  EXPECT_FALSE(later.due(299.9));
+  EXPECT_TRUE(later.due(300));
+}
+
+}  // namespace
+}  // namespace surfscout
