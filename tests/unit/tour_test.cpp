@@ -12,6 +12,7 @@
 
 #include "surfscout/sdk/random.hpp"
 #include "surfscout/sdk/tour.hpp"
+#include "surfscout/sdk/tsplib.hpp"
 
 namespace surfscout {
 namespace {

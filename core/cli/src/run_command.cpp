@@ -38,10 +38,7 @@ CLI::App* addRunSubcommand(CLI::App& app, RunCommandOptions& options) {
 
 int runRunCommand(const RunCommandOptions& options) {
   PluginHost host;
-  host.loadDefaultPaths();
-  cli::requireCleanLoad(host);
-  const auto config = loadConfig(options.config, cli::parseOverrides(options.sets, options.seed),
-                                 experimentSchema(), host);
+  const auto config = cli::loadExperimentConfig(host, options.config, options.sets, options.seed);
   RunOptions run;
   run.out_dir = options.out_dir;
   run.progress_bar = !options.no_progress && ::isatty(::fileno(stderr));

@@ -11,6 +11,7 @@
 #include "surfscout/sdk/interfaces/tour_solver.hpp"
 #include "surfscout/sdk/plugin_defaults.hpp"
 #include "surfscout/sdk/tour.hpp"
+#include "surfscout/sdk/tsplib.hpp"
 
 namespace surfscout {
 

@@ -18,10 +18,7 @@ CLI::App* addValidateSubcommand(CLI::App& app, ValidateOptions& options) {
 
 int runValidateCommand(const ValidateOptions& options) {
   PluginHost host;
-  host.loadDefaultPaths();
-  cli::requireCleanLoad(host);
-  const auto config =
-      loadConfig(options.config, cli::parseOverrides(options.sets, {}), experimentSchema(), host);
+  const auto config = cli::loadExperimentConfig(host, options.config, options.sets, {});
   checkRunInputs(config, host);
   const auto& root = config.root;
   std::cout << options.config << ": OK (planner " << root.getPlugin("planner").type << ", map "

@@ -36,6 +36,7 @@
 #include "surfscout/sdk/interfaces/tour_solver.hpp"
 #include "surfscout/sdk/random.hpp"
 #include "surfscout/sdk/tour.hpp"
+#include "surfscout/sdk/tsplib.hpp"
 #include "surfscout/sim/robot.hpp"
 #include "surfscout/testing/grid_map_double.hpp"
 

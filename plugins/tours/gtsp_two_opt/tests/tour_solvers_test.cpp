@@ -14,6 +14,7 @@
 #include "surfscout/sdk/interfaces/tour_solver.hpp"
 #include "surfscout/sdk/random.hpp"
 #include "surfscout/sdk/tour.hpp"
+#include "surfscout/sdk/tsplib.hpp"
 
 namespace surfscout {
 namespace {

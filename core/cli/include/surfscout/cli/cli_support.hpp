@@ -22,6 +22,7 @@
 #include "surfscout/sdk/errors.hpp"
 #include "surfscout/sdk/format.hpp"
 #include "surfscout/sdk/registry.hpp"
+#include "surfscout/sim/experiment_schema.hpp"
 
 namespace surfscout::cli {
 
@@ -56,13 +57,18 @@ inline void requireCleanLoad(const PluginHost& host) {
   throw RegistryError(message);
 }
 
-/// The --set options of `validate` and `run` as overrides, the --seed last.
-inline std::vector<Override> parseOverrides(const std::vector<std::string>& sets,
-                                            std::optional<long long> seed) {
+/// An experiment config as `validate` and `run` read it: the default plugin
+/// paths loaded into `host` (cleanly, or a RegistryError), then `file` with
+/// its --set overrides and the --seed last, validated against the schema.
+inline LoadedConfig loadExperimentConfig(PluginHost& host, const std::string& file,
+                                         const std::vector<std::string>& sets,
+                                         std::optional<long long> seed) {
+  host.loadDefaultPaths();
+  requireCleanLoad(host);
   std::vector<Override> overrides;
   for (const auto& s : sets) overrides.push_back(parseOverride(s));
   if (seed) overrides.push_back({"seed", std::to_string(*seed)});
-  return overrides;
+  return loadConfig(file, overrides, experimentSchema(), host);
 }
 
 /// CLI11 check: a whole number in [min, max], written in digits. CLI11's own

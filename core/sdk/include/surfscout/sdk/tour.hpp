@@ -1,8 +1,8 @@
 #pragma once
 // Tour utilities shared by the tour solvers, their tests and the tools: the
 // cost and validity of a tour, an exact solver for small problems (the
-// reference the heuristics are measured against) and a TSPLIB / GTSP-LIB
-// reader. All functions are pure and thread safe; each call of
+// reference the heuristics are measured against) and the solvers' budget
+// (TSPLIB / GTSP-LIB files: tsplib.hpp). All functions are pure and thread safe; each call of
 // `problem.cost` must be safe from the calling thread.
 
 #include <chrono>
@@ -39,27 +39,6 @@ inline constexpr int kMaxExactClusters = 12;
 /// and O(2^m n) memory for m clusters over n nodes. Throws
 /// std::invalid_argument when m > kMaxExactClusters.
 TourResult solveExactly(const TourProblem& problem);
-
-/// A TSPLIB (TYPE TSP) or GTSP-LIB (TYPE GTSP) instance. Tours are closed.
-struct TsplibInstance {
-  std::string name;
-  /// problem.cost reads its own shared copy of the weights, so the instance can
-  /// be copied or destroyed while copies of `problem` live on.
-  TourProblem problem;
-  /// matrix[i][j]: weight between 0-based nodes i and j.
-  std::vector<std::vector<double>> matrix;
-  /// The OPTIMUM or BEST_KNOWN header value; otherwise the optimum reported in
-  /// the literature for the GTSP-LIB instances in ../shared/gtsplib (by NAME).
-  std::optional<double> reported_optimum;
-};
-
-/// Reads a TSPLIB file: EDGE_WEIGHT_TYPE EUC_2D (weights rounded to the nearest
-/// integer as TSPLIB defines) or EXPLICIT with EDGE_WEIGHT_FORMAT FULL_MATRIX,
-/// UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW; GTSP_SETS with a
-/// GTSP_SET_SECTION of lines `set-id node... -1` (1-based ids). Throws
-/// std::runtime_error "FILE:LINE: what is wrong" for unreadable, unsupported or
-/// malformed files.
-TsplibInstance readTsplib(const std::filesystem::path& file);
 
 /// Improvements smaller than this (relative to `total`) are rounding noise;
 /// local searches that ignore them are guaranteed to terminate.

@@ -1,0 +1,35 @@
+#pragma once
+// TSPLIB and GTSP-LIB instances read from files, the standard benchmarks of
+// the tour solvers (../shared/gtsplib; `surfscout tour`).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "surfscout/sdk/interfaces/tour_solver.hpp"
+
+namespace surfscout {
+
+/// A TSPLIB (TYPE TSP) or GTSP-LIB (TYPE GTSP) instance. Tours are closed.
+struct TsplibInstance {
+  std::string name;
+  /// problem.cost reads its own shared copy of the weights, so the instance can
+  /// be copied or destroyed while copies of `problem` live on.
+  TourProblem problem;
+  /// matrix[i][j]: weight between 0-based nodes i and j.
+  std::vector<std::vector<double>> matrix;
+  /// The OPTIMUM or BEST_KNOWN header value; otherwise the optimum reported in
+  /// the literature for the GTSP-LIB instances in ../shared/gtsplib (by NAME).
+  std::optional<double> reported_optimum;
+};
+
+/// Reads a TSPLIB file: EDGE_WEIGHT_TYPE EUC_2D (weights rounded to the nearest
+/// integer as TSPLIB defines) or EXPLICIT with EDGE_WEIGHT_FORMAT FULL_MATRIX,
+/// UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW; GTSP_SETS with a
+/// GTSP_SET_SECTION of lines `set-id node... -1` (1-based ids). Throws
+/// std::runtime_error "FILE:LINE: what is wrong" for unreadable, unsupported or
+/// malformed files.
+TsplibInstance readTsplib(const std::filesystem::path& file);
+
+}  // namespace surfscout
