@@ -17,7 +17,7 @@ option(SURFSCOUT_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 include(GNUInstallDirs)
 # One layout for the build tree and the installation, so the plugin host finds
-# plugins and data relative to the core library in both.
+# plugins and data relative to the host library (libsurfscout_host) in both.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)

@@ -1,5 +1,5 @@
 # The subsystems, in dependency order (docs/architecture.md):
-#   sdk <- host <- eval <- sim <- experiments <- cli;  sdk <- testing
+#   sdk <- host, eval;  host + eval <- sim <- experiments <- cli;  sdk <- testing
 # Plugins link the sdk alone (cmake/SurfscoutPlugin.cmake).
 add_custom_target(surfscout_git_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}

@@ -1,3 +1,3 @@
 # The referee's ground truth and measures: free space, surface samples,
 # observability, coverage.
-surfscout_add_subsystem(eval PUBLIC surfscout_sdk surfscout_host)
+surfscout_add_subsystem(eval PUBLIC surfscout_sdk)

@@ -19,7 +19,7 @@ expect_build_failure() {
   local case_name=$1 reason=$2
   cmake -S "$source_dir/tests/cmake_export/boundary" -B "$work/$case_name" -G Ninja \
         -DCMAKE_PREFIX_PATH="$work/prefix" -DBOUNDARY_CASE="$case_name" \
-        -DBOUNDARY_SOURCE_DIR="$source_dir" > "$work/$case_name.configure.log" 2>&1 \
+        > "$work/$case_name.configure.log" 2>&1 \
     || { cat "$work/$case_name.configure.log"; fail "$case_name: configuring failed"; }
   if cmake --build "$work/$case_name" > "$work/$case_name.build.log" 2>&1; then
     fail "$case_name: a plugin reaching past the SDK built"
@@ -29,5 +29,5 @@ expect_build_failure() {
   echo "$case_name: does not build ($reason)"
 }
 expect_build_failure includes_ground_truth "surfscout/eval/ground_truth.hpp: No such file or directory"
-expect_build_failure declares_ground_truth "undefined reference to \`surfscout::computeFreeSpace"
+expect_build_failure declares_ground_truth "undefined reference to \`surfscout::areaInBox"
 echo "boundary: the installed SDK holds sdk and testing headers only; plugins cannot reach the referee"

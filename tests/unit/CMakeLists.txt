@@ -9,7 +9,7 @@ foreach(entry
     "tour_test surfscout_sdk"
     "plugin_host_test surfscout_host"
     "config_test surfscout_host"
-    "ground_truth_test surfscout_sim surfscout_testing"
+    "ground_truth_test surfscout_eval surfscout_testing"
     "evaluation_test surfscout_sim surfscout_testing"
     "scene_test surfscout_sim"
     "robot_test surfscout_sim"
@@ -17,6 +17,8 @@ foreach(entry
     "flight_test surfscout_sim"
     "stop_rules_test surfscout_sim"
     "referee_test surfscout_sim surfscout_testing"
+    "results_folder_test surfscout_sim"
+    "mission_plugins_test surfscout_sim"
     "error_report_test surfscout_experiments"
     "sweep_test surfscout_experiments"
     "eval_command_test surfscout_cli")
@@ -27,6 +29,10 @@ foreach(entry
                       DEPENDS ${test_plugins})
   target_compile_definitions(${name} PRIVATE SURFSCOUT_TEST_PLUGIN_DIR="${SURFSCOUT_TEST_PLUGIN_DIR}")
 endforeach()
+
+# The wiring test sets up the built-in plugins of a default config.
+add_dependencies(mission_plugins_test surfscout_octomap surfscout_depth_camera surfscout_tsdf
+                 surfscout_fcl surfscout_poisson surfscout_rh_nbv surfscout_rrt)
 
 # The registry tests build plugins from the host tests' minimal sampler.
 target_include_directories(plugin_host_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugins)

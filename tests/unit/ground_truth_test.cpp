@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "surfscout/sim/scene.hpp"
 #include "surfscout/testing/meshes.hpp"
 
 namespace surfscout {

@@ -45,7 +45,7 @@ int runRunCommand(const RunCommandOptions& options) {
   run.config_text = readFile(options.config);
   const auto outcome = runExperiment(config, host, run);
   std::cout << "results: " << std::filesystem::absolute(options.out_dir).string() << "\n";
-  return outcome.collisions == 0 ? 0 : 1;
+  return outcome.collisions == 0 ? 0 : kExitCollisions;
 }
 
 }  // namespace surfscout

@@ -5,8 +5,10 @@
 #include <chrono>
 #include <iostream>
 #include <limits>
+#include <memory>
 
 #include "surfscout/cli/cli_support.hpp"
+#include "surfscout/host/plugin_failure.hpp"
 #include "surfscout/host/plugin_host.hpp"
 #include "surfscout/sdk/interfaces/tour_solver.hpp"
 #include "surfscout/sdk/plugin_defaults.hpp"
@@ -36,11 +38,18 @@ int runTourCommand(const TourOptions& options) {
     surfscout::cli::loadDefaultPathsOffStdout(host);
     surfscout::cli::requireCleanLoad(host);
     const TsplibInstance instance = readTsplib(file);
-    auto tour_solver = host.registry().create<TourSolver>(
-        defaultChoice(host.registry(), TourSolver::kInterfaceName, solver));
-    tour_solver->setup(Rng(options.seed));
+    const auto named = [&](const char* call) {
+      return [&solver, call] { return "tour_solver '" + solver + "': " + call; };
+    };
+    const PluginChoice choice = defaultChoice(host.registry(), TourSolver::kInterfaceName, solver);
+    std::unique_ptr<TourSolver> tour_solver;
+    callPlugin(named("construction and setup()"), [&] {
+      tour_solver = host.registry().create<TourSolver>(choice);
+      tour_solver->setup(Rng(options.seed));
+    });
     const auto start = std::chrono::steady_clock::now();
-    const TourResult result = tour_solver->solve(instance.problem, options.budget_s);
+    const TourResult result = callPlugin(
+        named("solve()"), [&] { return tour_solver->solve(instance.problem, options.budget_s); });
     const double time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (result.status == TourStatus::kInvalid) {
@@ -67,9 +76,8 @@ int runTourCommand(const TourOptions& options) {
     out["message"] = result.message;
     std::cout << out.dump() << "\n";
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "surfscout tour: " << e.what() << "\n";
-    return kExitBadInput;
+  } catch (...) {
+    return reportCommandError("surfscout tour", std::current_exception(), std::cerr);
   }
 }
 

@@ -37,10 +37,6 @@ std::string joinDiagnostics(const std::vector<Diagnostic>& diagnostics) {
   return text;
 }
 
-std::string joinPath(const std::string& parent, const std::string& key) {
-  return parent.empty() ? key : parent + "." + key;
-}
-
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -121,7 +117,7 @@ class Validator {
     if (!absent) {
       for (auto it = node.begin(); it != node.end(); ++it) {
         const std::string key = it->first.Scalar();
-        const std::string key_path = joinPath(path, key);
+        const std::string key_path = joinParamPath(path, key);
         if (!seen.insert(key).second) {
           report(it->first, key_path, "", "duplicate key");
           continue;
@@ -131,7 +127,7 @@ class Validator {
       }
     }
     for (const auto& spec : specs.specs()) {
-      const std::string key_path = joinPath(path, spec.name);
+      const std::string key_path = joinParamPath(path, spec.name);
       const YAML::Node child = absent ? YAML::Node() : node[spec.name];
       if (child.IsDefined() && !absent && child.IsNull() && spec.type == ParamType::kPlugin) {
         // `planner: ~` or `--set planner=null` would otherwise swap in the
@@ -317,13 +313,14 @@ class Validator {
     const YAML::Node type_node = has_type ? node["type"] : node;
     if (has_type) {
       if (!type_node.IsScalar()) {
-        report(type_node, joinPath(path, "type"), describe(type_node), "expected a plugin name");
+        report(type_node, joinParamPath(path, "type"), describe(type_node),
+               "expected a plugin name");
         return std::nullopt;
       }
       type = type_node.Scalar();
     }
     if (type.empty()) {
-      report(node, joinPath(path, "type"), "", "missing required key (" + spec.rule() + ")");
+      report(node, joinParamPath(path, "type"), "", "missing required key (" + spec.rule() + ")");
       return std::nullopt;
     }
     const PluginInfo* info = registry_.find(spec.plugin_interface, type);
@@ -332,7 +329,7 @@ class Validator {
       for (const auto& name : registry_.names(spec.plugin_interface)) {
         known += (known.empty() ? "" : ", ") + name;
       }
-      report(type_node, joinPath(path, "type"), type,
+      report(type_node, joinParamPath(path, "type"), type,
              "unknown " + spec.plugin_interface +
                  " plugin; known: " + (known.empty() ? "(none loaded)" : known));
       return std::nullopt;
@@ -525,40 +522,6 @@ Override parseOverride(const std::string& arg) {
                                   "expected key.path=value, e.g. planner.lambda=0.5"}});
   }
   return Override{path, arg.substr(eq + 1)};
-}
-
-std::string readYamlFile(const std::filesystem::path& file, const std::string& kind) {
-  std::error_code error;
-  if (std::filesystem::is_directory(file, error)) {
-    throw ConfigError(
-        {Diagnostic{file.string(), 0, 0, "", "", "is a folder, not a " + kind + " file"}});
-  }
-  std::ifstream in(file);
-  if (!in) {
-    throw ConfigError(
-        {Diagnostic{file.string(), 0, 0, "", "", "cannot open the " + kind + " file"}});
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-YAML::Node parseYamlDocument(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({Diagnostic{source, e.mark.line + 1, e.mark.column + 1, "", "",
-                                  "YAML syntax error: " + e.msg}});
-  }
-  // A trailing '---' (or '...') adds an empty document; only content counts.
-  while (documents.size() > 1 && documents.back().IsNull()) documents.pop_back();
-  if (documents.size() > 1) {
-    const YAML::Mark mark = documents[1].Mark();
-    throw ConfigError({Diagnostic{source, mark.line + 1, mark.column + 1, "", "",
-                                  "a second YAML document ('---'): the file must hold one"}});
-  }
-  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,

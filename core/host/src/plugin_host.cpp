@@ -14,9 +14,9 @@ namespace {
 using AbiVersionFn = int (*)();
 using RegisterFn = void (*)(Registry&);
 
-std::filesystem::path coreLibraryDir() {
+std::filesystem::path hostLibraryDir() {
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&coreLibraryDir), &info) == 0 || !info.dli_fname) {
+  if (dladdr(reinterpret_cast<void*>(&hostLibraryDir), &info) == 0 || !info.dli_fname) {
     return std::filesystem::current_path();
   }
   return std::filesystem::canonical(info.dli_fname).parent_path();
@@ -25,11 +25,11 @@ std::filesystem::path coreLibraryDir() {
 }  // namespace
 
 std::filesystem::path PluginHost::defaultPluginDir() {
-  return coreLibraryDir() / "surfscout" / "plugins";
+  return hostLibraryDir() / "surfscout" / "plugins";
 }
 
 std::filesystem::path PluginHost::dataDir() {
-  return coreLibraryDir().parent_path() / "share" / "surfscout";
+  return hostLibraryDir().parent_path() / "share" / "surfscout";
 }
 
 bool PluginHost::loadLibrary(const std::filesystem::path& path) {

@@ -83,6 +83,10 @@ std::string ParamSpec::rule() const {
   return "";
 }
 
+std::string joinParamPath(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
 // A config key and a --set path segment: a dot would split it, a space or a
 // leading digit would not survive YAML unquoted.
 bool isIdentifier(const std::string& name) {
@@ -239,14 +243,6 @@ ParamSpecs& ParamSpecs::list(std::string name, std::vector<double> def, std::siz
   spec.list_size = size;
   spec.min = min;
   spec.max = max;
-  spec.unit = std::move(unit);
-  return add(std::move(spec));
-}
-
-ParamSpecs& ParamSpecs::requiredList(std::string name, std::size_t size, std::string unit,
-                                     std::string doc) {
-  ParamSpec spec = makeSpec(std::move(name), ParamType::kDoubleList, std::move(doc));
-  spec.list_size = size;
   spec.unit = std::move(unit);
   return add(std::move(spec));
 }

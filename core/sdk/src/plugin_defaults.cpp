@@ -8,10 +8,6 @@ namespace {
 
 using DefaultChain = std::vector<std::string>;
 
-std::string joinPath(const std::string& parent, const std::string& key) {
-  return parent.empty() ? key : parent + "." + key;
-}
-
 PluginChoice defaultChoiceOf(const Registry& registry, const std::string& interface,
                              const std::string& name, DefaultChain& chain);
 
@@ -26,10 +22,10 @@ ParamValue defaultValueOf(const Registry& registry, const ParamSpec& spec, const
   }
   if (spec.type == ParamType::kSection) {
     return Section{std::make_shared<const ParamSet>(
-        defaultsOf(registry, *spec.section, joinPath(owner, spec.name), chain))};
+        defaultsOf(registry, *spec.section, joinParamPath(owner, spec.name), chain))};
   }
   if (!spec.default_value) {
-    throw RegistryError(joinPath(owner, spec.name) + " has no default value");
+    throw RegistryError(joinParamPath(owner, spec.name) + " has no default value");
   }
   return *spec.default_value;
 }

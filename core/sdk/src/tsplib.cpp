@@ -37,10 +37,10 @@ class TsplibParser {
   explicit TsplibParser(std::filesystem::path file) : file_(std::move(file)) {
     std::error_code error;
     if (std::filesystem::is_directory(file_, error)) {
-      throw std::runtime_error(file_.string() + ": is a folder, not an instance file");
+      throw TsplibError(file_.string() + ": is a folder, not an instance file");
     }
     std::ifstream in(file_);
-    if (!in) throw std::runtime_error(file_.string() + ": cannot open the file");
+    if (!in) throw TsplibError(file_.string() + ": cannot open the file");
     for (std::string line; std::getline(in, line);) lines_.push_back(line);
   }
 
@@ -70,7 +70,7 @@ class TsplibParser {
 
  private:
   [[noreturn]] void fail(int line, const std::string& message) const {
-    throw std::runtime_error(file_.string() + ":" + std::to_string(line) + ": " + message);
+    throw TsplibError(file_.string() + ":" + std::to_string(line) + ": " + message);
   }
 
   int lastLine() const { return static_cast<int>(std::max<std::size_t>(lines_.size(), 1)); }

@@ -7,7 +7,6 @@
 #include <optional>
 
 #include "surfscout/sdk/interfaces/surface_analyzer.hpp"
-#include "surfscout/sdk/ply.hpp"
 #include "surfscout/sdk/timing.hpp"
 #include "surfscout/sim/flight.hpp"
 #include "surfscout/sim/mission_log.hpp"
@@ -42,7 +41,7 @@ class Mission final : private FlightEnvironment {
   void addCoveragePoint();
   void measureExplored();
   void end(const Termination& termination);
-  void writeLowConfidence(const fs::path& dir);
+  std::vector<SurfacePoint> lowConfidenceAtEnd();
   RunMetrics metrics();
   void writeResults();
 
@@ -233,7 +232,7 @@ void Mission::measureExplored() {
 }
 
 /// P_surf over the whole box, for inspection (planners run their own, local analyses).
-void Mission::writeLowConfidence(const fs::path& dir) {
+std::vector<SurfacePoint> Mission::lowConfidenceAtEnd() {
   SurfaceAnalysis analysis;
   {
     ScopedCpuTimer timer(cpu_s_, "analysis");
@@ -246,9 +245,9 @@ void Mission::writeLowConfidence(const fs::path& dir) {
   if (analysis.status != SurfaceAnalysis::Status::kOk) {
     log_.info("surface analysis at the end: {}", analysis.message);
   }
-  writeSurfacePly(dir / "low_confidence.ply", analysis.low_confidence);
   log_.info("low-confidence surface: {} of {} tentative samples", analysis.low_confidence.size(),
             analysis.tentative.size());
+  return std::move(analysis.low_confidence);
 }
 
 RunMetrics Mission::metrics() {
@@ -279,50 +278,28 @@ RunMetrics Mission::metrics() {
 }
 
 void Mission::writeResults() {
-  const fs::path dir = options_.out_dir;
-  std::error_code error;
-  fs::create_directories(dir, error);
-  if (error) {
-    throw ResultsFolderError("results folder '" + dir.string() +
-                             "': cannot be created: " + error.message());
-  }
-  // Until the new metrics.json lands, the folder must not pass for a
-  // complete result, old or new.
-  fs::remove(dir / "metrics.json");
-  const std::string metrics_text = metricsJsonText(metrics());
-  const ParamSet& run = config_.root.getSection("run");
-  writeFileAtomically(dir / "trajectory.csv",
-                      "t_s,x_m,y_m,z_m,yaw_rad\n" + flight_->trajectoryCsv());
-  writeFileAtomically(dir / "config.resolved.yaml",
-                      "# resolved config: every key, defaults filled in\n"
-                      "# seed: " +
-                          std::to_string(seed_) + "\n# git_revision: " + gitRevision() + "\n" +
-                          toYaml(config_.root));
-  if (!options_.config_text.empty()) writeFileAtomically(dir / "config.yaml", options_.config_text);
+  RunResults results;
+  results.metrics_json = metricsJsonText(metrics());
+  results.trajectory_csv = "t_s,x_m,y_m,z_m,yaw_rad\n" + flight_->trajectoryCsv();
+  results.resolved_yaml =
+      "# resolved config: every key, defaults filled in\n# seed: " + std::to_string(seed_) +
+      "\n# git_revision: " + gitRevision() + "\n" + toYaml(config_.root);
+  results.config_text = options_.config_text;
   const Planner& planner = plugins_.planner();
-  writeFileAtomically(
-      dir / "planner_overlays.json",
-      overlaysJsonText(plugins_.call("planner", "overlays()", [&] { return planner.overlays(); })));
+  results.overlays_json =
+      overlaysJsonText(plugins_.call("planner", "overlays()", [&] { return planner.overlays(); }));
+  const ParamSet& run = config_.root.getSection("run");
   if (run.getBool("save_octomap")) {
-    const fs::path tmp = dir / ".octomap.bt.tmp";
-    plugins_.call("map", "save()", [&] { plugins_.map().save(tmp); });
-    fs::rename(tmp, dir / "octomap.bt");
-  } else {
-    fs::remove(dir / "octomap.bt");
+    results.save_octomap = [this](const fs::path& file) {
+      plugins_.call("map", "save()", [&] { plugins_.map().save(file); });
+    };
   }
-  writeSurfacePly(dir / "surface.ply", reconstruction_);
-  // The whole structure, uncropped, in W: what `surfscout report` draws (docs/reports.md).
-  writeMeshPly(dir / "scene_mesh.ply", scene_.mesh_W,
-               std::vector<Rgb>(scene_.mesh_W.vertices.size(), Rgb{170, 170, 170}));
-  if (run.getBool("analyze_at_end")) {
-    writeLowConfidence(dir);
-  } else {
-    fs::remove(dir / "low_confidence.ply");
-  }
-  if (options_.config_text.empty()) fs::remove(dir / "config.yaml");
-  log_.info("results written to {}", fs::absolute(dir).string());
-  writeFileAtomically(dir / "log.txt", log_.text());
-  writeFileAtomically(dir / "metrics.json", metrics_text);
+  results.surface = reconstruction_;
+  results.scene_mesh_W = &scene_.mesh_W;
+  if (run.getBool("analyze_at_end")) results.low_confidence = lowConfidenceAtEnd();
+  log_.info("results written to {}", fs::absolute(options_.out_dir).string());
+  results.log_text = log_.text();
+  writeRunResults(options_.out_dir, results);
 }
 
 }  // namespace

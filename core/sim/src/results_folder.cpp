@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "surfscout/sdk/ply.hpp"
+
 namespace surfscout {
 
 void checkResultsFolder(const std::filesystem::path& dir) {
@@ -47,6 +49,42 @@ void writeFileAtomically(const std::filesystem::path& file, const std::string& t
     if (!out) throw std::runtime_error("write failed: " + tmp.string());
   }
   std::filesystem::rename(tmp, file);
+}
+
+void writeRunResults(const std::filesystem::path& dir, const RunResults& results) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) {
+    throw ResultsFolderError("results folder '" + dir.string() +
+                             "': cannot be created: " + error.message());
+  }
+  fs::remove(dir / "metrics.json");
+  writeFileAtomically(dir / "trajectory.csv", results.trajectory_csv);
+  writeFileAtomically(dir / "config.resolved.yaml", results.resolved_yaml);
+  if (!results.config_text.empty()) writeFileAtomically(dir / "config.yaml", results.config_text);
+  writeFileAtomically(dir / "planner_overlays.json", results.overlays_json);
+  if (results.save_octomap) {
+    const fs::path tmp = dir / ".octomap.bt.tmp";
+    results.save_octomap(tmp);
+    fs::rename(tmp, dir / "octomap.bt");
+  } else {
+    fs::remove(dir / "octomap.bt");
+  }
+  writeSurfacePly(dir / "surface.ply", results.surface);
+  if (results.scene_mesh_W) {
+    // The whole structure, uncropped, in W: what `surfscout report` draws (docs/reports.md).
+    writeMeshPly(dir / "scene_mesh.ply", *results.scene_mesh_W,
+                 std::vector<Rgb>(results.scene_mesh_W->vertices.size(), Rgb{170, 170, 170}));
+  }
+  if (results.low_confidence) {
+    writeSurfacePly(dir / "low_confidence.ply", *results.low_confidence);
+  } else {
+    fs::remove(dir / "low_confidence.ply");
+  }
+  if (results.config_text.empty()) fs::remove(dir / "config.yaml");
+  writeFileAtomically(dir / "log.txt", results.log_text);
+  writeFileAtomically(dir / "metrics.json", results.metrics_json);
 }
 
 }  // namespace surfscout

@@ -16,13 +16,14 @@
 #include <thread>
 #include <vector>
 
+#include "surfscout/host/error_report.hpp"
 #include "surfscout/host/plugin_host.hpp"
 #include "surfscout/testing/suites.hpp"
 
 namespace {
 
-constexpr int kExitBadInput = 2;
-constexpr int kExitTestsFailed = 1;
+using surfscout::kExitBadInput;
+using surfscout::kExitTestsFailed;
 constexpr double kDefaultTimeoutS = 300;
 constexpr const char* kUsage =
     "usage: surfscout-conformance [--library PATH]... [--timeout-s S] [--gtest_OPTION...]\n"

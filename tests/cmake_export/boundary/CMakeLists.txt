@@ -3,19 +3,17 @@
 # reason). BOUNDARY_CASE picks the source:
 #   includes_ground_truth  includes the referee's header, as a planner
 #                          wanting the true free space would
-#   declares_ground_truth  declares the referee's function by hand and adds
-#                          the source tree's eval headers to its include path
+#   declares_ground_truth  declares a referee function (eval's areaInBox)
+#                          by hand and calls it
 cmake_minimum_required(VERSION 3.25)
 project(boundary LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(surfscout REQUIRED)
 set(BOUNDARY_CASE "" CACHE STRING "includes_ground_truth or declares_ground_truth")
-set(BOUNDARY_SOURCE_DIR "" CACHE PATH "the surfscout source tree (declares_ground_truth)")
 if(BOUNDARY_CASE STREQUAL "includes_ground_truth")
   surfscout_add_plugin(cheating_planner SOURCES includes_ground_truth.cpp)
 elseif(BOUNDARY_CASE STREQUAL "declares_ground_truth")
-  surfscout_add_plugin(cheating_planner SOURCES declares_ground_truth.cpp
-                       INCLUDE_DIRS ${BOUNDARY_SOURCE_DIR}/core/eval/include)
+  surfscout_add_plugin(cheating_planner SOURCES declares_ground_truth.cpp)
 else()
   message(FATAL_ERROR "BOUNDARY_CASE '${BOUNDARY_CASE}': expected includes_ground_truth or "
                       "declares_ground_truth")

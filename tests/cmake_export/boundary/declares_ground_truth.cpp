@@ -1,19 +1,15 @@
-// A planner that found the referee's header on its own and calls into it: it
-// compiles, but must not link, since a plugin links the SDK alone.
-#include <surfscout/eval/ground_truth.hpp>
+// A planner that copied a declaration of the referee's out of the source
+// tree: it compiles against the SDK (the types are the SDK's), but must not
+// link, since a plugin links the SDK alone.
 #include <surfscout/sdk/plugin_api.hpp>
+#include <surfscout/sdk/types.hpp>
 
-namespace {
-
-std::size_t trueFreeVoxels() {
-  const surfscout::TriangleMesh mesh;
-  const surfscout::Aabb box{surfscout::Vec3::Zero(), surfscout::Vec3::Ones()};
-  return surfscout::computeFreeSpace(mesh, box, surfscout::Vec3::Constant(0.5), 0.5).free_count;
-}
-
-}  // namespace
+namespace surfscout {
+double areaInBox(const TriangleMesh& mesh_W, const Aabb& box_W);  // in libsurfscout_eval
+}  // namespace surfscout
 
 SURFSCOUT_PLUGIN(registry) {
   (void)registry;
-  (void)trueFreeVoxels();
+  const surfscout::TriangleMesh mesh;
+  (void)surfscout::areaInBox(mesh, surfscout::Aabb{});
 }

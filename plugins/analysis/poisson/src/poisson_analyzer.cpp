@@ -89,10 +89,6 @@ using KdTree =
     nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
                                         PointsAdaptor, 3, std::size_t>;
 
-Aabb grown(const Aabb& box, double margin_m) {
-  return Aabb{box.min - Vec3::Constant(margin_m), box.max + Vec3::Constant(margin_m)};
-}
-
 /// Index k of the R2 low-discrepancy sequence (Roberts 2018) in [0, 1)^2: well
 /// spread for every prefix, so the samples of one triangle never clump.
 Eigen::Vector2d r2(std::uint64_t k) {
@@ -174,7 +170,7 @@ class PoissonAnalyzer final : public SurfaceAnalyzer {
 
     // Conf(p) and the orientation of p look up to conf_radius_m around samples
     // that lie in the region: the neighbours may sit just outside it.
-    const Aabb lookup_W = grown(region_W, conf_radius_m_);
+    const Aabb lookup_W = region_W.grown(conf_radius_m_);
     std::vector<std::size_t> neighbours;
     open3d::geometry::PointCloud cloud;
     neighbours.reserve(surface_W.size());
@@ -228,7 +224,7 @@ class PoissonAnalyzer final : public SurfaceAnalyzer {
       return result;
     }
 
-    const Aabb keep_W = region_W.intersection(grown(data_W, crop_margin_m_));
+    const Aabb keep_W = region_W.intersection(data_W.grown(crop_margin_m_));
     const std::vector<Triangle> triangles = keptTriangles(*mesh, densities, keep_W);
     result.tentative = sampleTriangles(triangles, sample_spacing_m_);
     scoreAndOrient(result.tentative, surface_W, neighbours);

@@ -5,7 +5,7 @@
 # Defaults: build/bin/surfscout and configs/powerplant_sbe.yaml (needs
 # ../shared/scenes). Takes tens of minutes on 2 cores; not part of any test.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/../../.." && pwd)"
+root="$(cd "$(dirname "$0")/../../../.." && pwd)"
 bin=${1:-$root/build/bin/surfscout}
 config=${2:-$root/configs/powerplant_sbe.yaml}
 shift $(( $# > 2 ? 2 : $# ))

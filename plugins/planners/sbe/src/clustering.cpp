@@ -11,7 +11,6 @@
 
 namespace surfscout {
 
-using sbe_internal::degToRad;
 using sbe_internal::require;
 
 bool inKnownFreeSpace(const SurfacePoint& point, const VolumetricMap& map) {

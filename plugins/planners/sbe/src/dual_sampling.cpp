@@ -20,7 +20,6 @@ std::pair<Vec3, Vec3> basisAround(const Vec3& n) {
 
 }  // namespace
 
-using sbe_internal::degToRad;
 using sbe_internal::require;
 
 std::optional<Pose4> coverView(const Vec3& p_W, const SurfaceCluster& cluster,

@@ -32,7 +32,6 @@ Aabb boundingBox(const Aabb& a, const Aabb& b) {
 }  // namespace
 
 using sbe_internal::fmt1;
-using sbe_internal::grown;
 
 InspectionExplorer::GoalOutcome InspectionExplorer::chooseGoal(const Pose4& q_curr,
                                                                std::string& message) {
@@ -342,7 +341,7 @@ std::optional<Vec3> InspectionExplorer::freePositionNear(const Vec3& anchor_W) c
 
 Aabb InspectionExplorer::inspectionRegion(const Pose4& q_curr, const Pose4& q_goal) const {
   const Aabb ends{q_curr.p_W.cwiseMin(q_goal.p_W), q_curr.p_W.cwiseMax(q_goal.p_W)};
-  return grown(ends, options_.inspection_margin_m).intersection(context_.box_W);
+  return ends.grown(options_.inspection_margin_m).intersection(context_.box_W);
 }
 
 void InspectionExplorer::updateGoalClusters(const Pose4& q_curr) {

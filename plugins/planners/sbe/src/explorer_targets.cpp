@@ -13,8 +13,6 @@
 
 namespace surfscout {
 
-using sbe_internal::grown;
-
 bool InspectionExplorer::sees(const Pose4& q, const SurfaceCluster& cluster) const {
   return seesSurfacePoint(q, cluster.p_W, cluster.normal_W, options_.dual.min_incidence_deg,
                           context_.sensor, *context_.map);
@@ -27,7 +25,7 @@ std::uint64_t InspectionExplorer::keyOf(const Vec3& p_W) const {
 SurfaceRegion InspectionExplorer::surfaceRegion(const Aabb& region_W) const {
   std::vector<Vec3> occupied;
   const Aabb around =
-      grown(region_W, options_.surface_region_distance_m).intersection(context_.box_W);
+      region_W.grown(options_.surface_region_distance_m).intersection(context_.box_W);
   for (const MapCell& cell : context_.map->cells(around)) {
     if (cell.state == CellState::kOccupied) occupied.push_back(cell.center_W);
   }

@@ -6,17 +6,11 @@
 
 namespace surfscout::sbe_internal {
 
-double degToRad(double deg) { return deg * std::numbers::pi / 180.0; }
-
 void require(bool ok, const std::string& key, double value, const std::string& rule) {
   if (ok) return;
   std::ostringstream message;
   message << key << " = " << value << ": " << rule;
   throw std::invalid_argument(message.str());
-}
-
-Aabb grown(const Aabb& a, double margin_m) {
-  return Aabb{a.min - Vec3::Constant(margin_m), a.max + Vec3::Constant(margin_m)};
 }
 
 std::string fmt1(double v) {

@@ -1,7 +1,7 @@
 #pragma once
 // Small helpers that several files of the sbe plugin share (not part of the
-// toolkit's interface): option checks, angle and box arithmetic, and the
-// number format of its messages.
+// toolkit's interface): option checks and the number format of its
+// messages.
 
 #include <string>
 
@@ -9,14 +9,9 @@
 
 namespace surfscout::sbe_internal {
 
-double degToRad(double deg);
-
 /// Throws std::invalid_argument "key = value: rule" unless `ok`: how the
 /// toolkit's functions reject options out of range.
 void require(bool ok, const std::string& key, double value, const std::string& rule);
-
-/// `a` grown by margin_m on every side.
-Aabb grown(const Aabb& a, double margin_m);
 
 /// `v` with one decimal, for messages.
 std::string fmt1(double v);

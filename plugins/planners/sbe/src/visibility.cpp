@@ -6,8 +6,6 @@
 
 namespace surfscout {
 
-using sbe_internal::degToRad;
-
 bool lineOfSightFree(const VolumetricMap& map, const Vec3& from_W, const Vec3& to_W) {
   const Vec3 delta = to_W - from_W;
   const double length = delta.norm();

@@ -17,8 +17,6 @@ constexpr int kPacketSize = kTileSize * kTileSize;
 // this many pixels on (docs/sensors.md has the measurements).
 constexpr int kMinPixelsForTwoThreads = 64 * 64;
 
-double degToRad(double deg) { return deg * std::numbers::pi / 180.0; }
-
 std::string embreeErrorName(RTCError error) {
   switch (error) {
     case RTC_ERROR_NONE:

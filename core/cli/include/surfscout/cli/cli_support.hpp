@@ -1,8 +1,8 @@
 #pragma once
-// What the surfscout subcommands share: plugin loading for commands that
-// print to stdout, --set overrides, number checks for flags, how numbers
-// appear in messages.
-// Errors and exit codes are the host's (surfscout/host/error_report.hpp).
+// What the surfscout subcommands share: plugin loading (for commands that
+// print to stdout, and for experiment configs with their --set overrides) and
+// number checks for flags. Errors and exit codes are the host's
+// (surfscout/host/error_report.hpp), message formats the SDK's (format.hpp).
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cerrno>

@@ -27,7 +27,8 @@ CLI::App* addTourSubcommand(CLI::App& app, TourOptions& options);
 ///    "time_s", "tour": [1-based node ids], "message"}
 /// (reported_optimum and gap_percent are null when the optimum is unknown).
 /// Returns 0, or 2 with a message on stderr for an unreadable file, an unknown
-/// solver or a problem the solver rejects.
+/// solver or a problem the solver rejects, or 3 when the solver throws (the
+/// message names it and the call).
 int runTourCommand(const TourOptions& options);
 
 }  // namespace surfscout

@@ -9,12 +9,9 @@
 #include <filesystem>
 
 #include "surfscout/experiments/sweep.hpp"
+#include "surfscout/host/error_report.hpp"
 
 namespace surfscout {
-
-/// What `surfscout sweep` exits with when some runs failed (the summary
-/// covers the rest); rerunning the same command retries them.
-inline constexpr int kExitRunsFailed = 1;
 
 /// Holds an exclusive lock on OUT/.sweep.lock for its lifetime; the kernel
 /// drops it when the process dies, however it dies. Throws SweepError when

@@ -3,6 +3,7 @@
 // with which exit code, from the error's base class (surfscout/sdk/errors.hpp).
 
 #include <exception>
+#include <ostream>
 #include <string>
 
 namespace surfscout {
@@ -14,9 +15,19 @@ inline constexpr int kExitBadInput = 2;
 /// finished run with collisions.
 inline constexpr int kExitRunFailed = 3;
 
+/// A command that finished its work but has a failure to report, with its
+/// results written: `run` after audited collisions, `sweep` when some runs
+/// failed (the summary covers the rest), `report` when its tools are missing
+/// or failed, `surfscout-conformance` when a test failed.
+inline constexpr int kExitCollisions = 1;
+inline constexpr int kExitRunsFailed = 1;
+inline constexpr int kExitToolFailed = 1;
+inline constexpr int kExitTestsFailed = 1;
+
 struct ErrorReport {
   int exit_code = kExitRunFailed;
   std::string message;  // one or more lines, without the final newline
+  std::string detail;   // the error's own text, without the kind in front
 };
 
 /// InputError: "KIND: what" (or "what" when it has no kind), kExitBadInput.
@@ -24,6 +35,11 @@ struct ErrorReport {
 /// Any other std::exception: "error: what"; anything else a plugin may throw:
 /// a message saying so; both kExitRunFailed.
 ErrorReport describeError(const std::exception_ptr& error);
+
+/// For a subcommand that names itself in its messages ("surfscout tour"):
+/// prints "PREFIX: detail" to `err` and returns describeError's exit code.
+int reportCommandError(const std::string& prefix, const std::exception_ptr& error,
+                       std::ostream& err);
 
 /// Whether `error` is bad input (an InputError).
 bool isInputError(const std::exception_ptr& error);

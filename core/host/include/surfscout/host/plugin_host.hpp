@@ -35,9 +35,9 @@ class PluginHost {
   const std::vector<LoadError>& errors() const { return errors_; }
   const std::vector<std::string>& loadedLibraries() const { return loaded_; }
 
-  /// <folder of libsurfscout_core.so>/surfscout/plugins.
+  /// <folder of libsurfscout_host.so>/surfscout/plugins.
   static std::filesystem::path defaultPluginDir();
-  /// <folder of libsurfscout_core.so>/../share/surfscout (robots, data).
+  /// <folder of libsurfscout_host.so>/../share/surfscout (robots, data).
   static std::filesystem::path dataDir();
 
  private:

@@ -21,7 +21,6 @@ class LifecycleError : public MisuseError {
 class Lifecycle {
  public:
   explicit Lifecycle(std::string owner) : owner_(std::move(owner)) {}
-  bool isSetUp() const { return set_up_; }
   void markSetUp();
   void requireSetUp(const char* method) const;
   /// For setup(): a second call is an error, not a silent re-initialisation.

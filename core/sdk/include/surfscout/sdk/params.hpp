@@ -39,6 +39,10 @@ const char* toString(ParamType type);
 /// parameter names must be (YAML keys, --set path segments, folder names).
 bool isIdentifier(const std::string& name);
 
+/// "parent.key", or "key" at the top: the YAML path by which messages name a
+/// parameter ("planner.sampler.edge_length_m").
+std::string joinParamPath(const std::string& parent, const std::string& key);
+
 struct ParamSet;
 class ParamSpecs;
 
@@ -89,7 +93,6 @@ class ParamSpecs {
   ParamSpecs& list(std::string name, std::vector<double> def, std::size_t size,
                    std::optional<double> min, std::optional<double> max, std::string unit,
                    std::string doc);
-  ParamSpecs& requiredList(std::string name, std::size_t size, std::string unit, std::string doc);
   /// A nested plugin of `interface`, defaulting to plugin `default_type` with its defaults.
   ParamSpecs& plugin(std::string name, std::string interface, std::string default_type,
                      std::string doc);

@@ -7,9 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "surfscout/sdk/errors.hpp"
 #include "surfscout/sdk/interfaces/tour_solver.hpp"
 
 namespace surfscout {
+
+/// A TSPLIB or GTSP-LIB file that cannot be read: "FILE:LINE: what is wrong".
+class TsplibError : public InputError {
+ public:
+  explicit TsplibError(const std::string& message) : InputError(message) {}
+};
 
 /// A TSPLIB (TYPE TSP) or GTSP-LIB (TYPE GTSP) instance. Tours are closed.
 struct TsplibInstance {
@@ -28,7 +35,7 @@ struct TsplibInstance {
 /// integer as TSPLIB defines) or EXPLICIT with EDGE_WEIGHT_FORMAT FULL_MATRIX,
 /// UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW; GTSP_SETS with a
 /// GTSP_SET_SECTION of lines `set-id node... -1` (1-based ids). Throws
-/// std::runtime_error "FILE:LINE: what is wrong" for unreadable, unsupported or
+/// TsplibError "FILE:LINE: what is wrong" for unreadable, unsupported or
 /// malformed files.
 TsplibInstance readTsplib(const std::filesystem::path& file);
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct Pose4 {
 /// Wraps an angle to (-pi, pi].
 double wrapAngle(double angle_rad);
 
+/// Degrees (as configs give angles, like the paper's Table I) to radians.
+inline double degToRad(double deg) { return deg * std::numbers::pi / 180.0; }
+
 /// Axis-aligned box in W, metres. Empty when any max < min.
 struct Aabb {
   Vec3 min = Vec3::Zero();
@@ -41,6 +45,10 @@ struct Aabb {
   double volume() const;
   Aabb intersection(const Aabb& other) const;
   bool empty() const;
+  /// The box with `margin_m` added on every side.
+  Aabb grown(double margin_m) const {
+    return Aabb{min - Vec3::Constant(margin_m), max + Vec3::Constant(margin_m)};
+  }
 };
 
 /// Indexed triangle mesh in W, metres.

@@ -3,9 +3,14 @@
 // each file through a temporary file and a rename.
 
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "surfscout/sdk/errors.hpp"
+#include "surfscout/sdk/interfaces/surface_model.hpp"
+#include "surfscout/sdk/types.hpp"
 
 namespace surfscout {
 
@@ -25,5 +30,30 @@ void checkResultsFolder(const std::filesystem::path& dir);
 /// Writes `text` to `file` through a temporary file and a rename, so readers
 /// never see a half-written file.
 void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
+
+/// What one run leaves in its results folder, gathered before the folder is
+/// touched (so that a plugin failing while the results are gathered leaves an
+/// earlier run's results as they were).
+struct RunResults {
+  std::string metrics_json;           // metrics.json: written last, the mark of a complete result
+  std::string trajectory_csv;         // trajectory.csv, header included
+  std::string resolved_yaml;          // config.resolved.yaml
+  std::string config_text;            // config.yaml as written; empty: none
+  std::string overlays_json;          // planner_overlays.json
+  std::string log_text;               // log.txt
+  std::vector<SurfacePoint> surface;  // surface.ply
+  std::optional<std::vector<SurfacePoint>> low_confidence;  // low_confidence.ply; none: none
+  const TriangleMesh* scene_mesh_W = nullptr;               // scene_mesh.ply; not owned
+  /// Writes octomap.bt's content to the path given (a temporary file); empty: none.
+  std::function<void(const std::filesystem::path&)> save_octomap;
+};
+
+/// Writes `results` into `dir`, creating it when missing. The old
+/// metrics.json goes first and the new one is written last, so the folder
+/// never passes for a complete result while it is being written; a result
+/// file this run does not write (config.yaml, octomap.bt, low_confidence.ply)
+/// is removed, so that nothing of an earlier run stays mixed in. Throws
+/// ResultsFolderError when the folder cannot be created.
+void writeRunResults(const std::filesystem::path& dir, const RunResults& results);
 
 }  // namespace surfscout
