@@ -24,3 +24,11 @@ if(SURFSCOUT_BUILD_TESTS)
               surfscout_rrt surfscout_octomap surfscout_fcl)
   endforeach()
 endif()
+if(SURFSCOUT_BUILD_BENCHMARKS)
+  # The inspection tours planSurfaceTour builds with gtsp_two_opt and
+  # nlopt_refined, on a mapped building with the fcl checker: run by hand.
+  surfscout_add_benchmark(inspection_tour_benchmark
+    SOURCES benchmarks/inspection_tour_benchmark.cpp
+    LIBRARIES surfscout_sbe_toolkit surfscout_sim surfscout_testing
+    DEPENDS surfscout_gtsp_two_opt surfscout_nlopt_refined surfscout_fcl)
+endif()

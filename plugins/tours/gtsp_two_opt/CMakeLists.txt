@@ -7,10 +7,9 @@ if(SURFSCOUT_BUILD_TESTS)
                       LIBRARIES surfscout_host DEPENDS surfscout_two_opt surfscout_gtsp_two_opt)
 endif()
 if(SURFSCOUT_BUILD_BENCHMARKS)
-  # A quality table (gaps to exact, reference and literature optima; inspection
-  # tours with and without refinement), run by hand. It builds inspection tours
-  # with SBE's toolkit, which the sbe plugin folder provides.
+  # A quality table of every tour solver (gaps to exact, reference and
+  # literature optima), run by hand.
   surfscout_add_benchmark(tour_benchmark SOURCES benchmarks/tour_benchmark.cpp
-    LIBRARIES surfscout_sim surfscout_testing surfscout_sbe_toolkit
-    DEPENDS surfscout_two_opt surfscout_gtsp_two_opt surfscout_nlopt_refined surfscout_fcl)
+    LIBRARIES surfscout_host
+    DEPENDS surfscout_two_opt surfscout_gtsp_two_opt surfscout_nlopt_refined)
 endif()

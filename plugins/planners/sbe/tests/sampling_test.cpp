@@ -15,7 +15,6 @@
 namespace surfscout {
 namespace {
 
-using toolkit_testing::deg;
 using toolkit_testing::fireflyCamera;
 using toolkit_testing::inCamera;
 using toolkit_testing::Room;
@@ -93,8 +92,8 @@ std::vector<SurfacePoint> patch(const Vec3& center_W, const Vec3& normal_W, doub
 }
 
 TEST(ClusterSurfacePoints, SeparatesByDistanceAndNormalAndDropsTinyClusters) {
-  const Vec3 tilted20(std::sin(deg(20)), 0, std::cos(deg(20)));
-  const Vec3 tilted60(-std::sin(deg(60)), 0, std::cos(deg(60)));
+  const Vec3 tilted20(std::sin(degToRad(20)), 0, std::cos(degToRad(20)));
+  const Vec3 tilted60(-std::sin(degToRad(60)), 0, std::cos(degToRad(60)));
   std::vector<SurfacePoint> points = patch(Vec3(0, 0, 0), Vec3::UnitZ(), 0.2);            // 0-8
   for (SurfacePoint& p : patch(Vec3(0.05, 0.05, 0), tilted20, 0.2)) points.push_back(p);  // 9-17
   for (SurfacePoint& p : patch(Vec3(0, 0, 0.1), tilted60, 0.2)) points.push_back(p);      // 18-26

@@ -6,11 +6,10 @@
 #include <numbers>
 
 #include "surfscout/host/config.hpp"
+#include "surfscout/testing/sensor_model_double.hpp"
 #include "visibility.hpp"
 
 namespace surfscout::toolkit_testing {
-
-double deg(double d) { return d * std::numbers::pi / 180.0; }
 
 bool BallChecker::isFree(const Pose4& q, UnknownPolicy unknown) const {
   ++free_calls;
@@ -41,20 +40,7 @@ bool BallChecker::isSegmentFree(const Pose4& a, const Pose4& b, UnknownPolicy un
   return true;
 }
 
-SensorModel fireflyCamera() {
-  SensorModel sensor;
-  sensor.fov_horizontal_rad = deg(90);
-  sensor.fov_vertical_rad = deg(60);
-  sensor.min_range_m = 0.3;
-  sensor.max_range_m = 8.0;
-  Eigen::Matrix3d R_B_C;
-  R_B_C.col(0) = -Vec3::UnitY();  // image right
-  R_B_C.col(1) = -Vec3::UnitZ();  // image down
-  R_B_C.col(2) = Vec3::UnitX();   // optical axis
-  sensor.T_B_C.linear() = R_B_C;
-  sensor.T_B_C.translation() = Vec3(0.15, 0, -0.05);
-  return sensor;
-}
+SensorModel fireflyCamera() { return conformance::forwardDepthCamera(Vec3(0.15, 0, -0.05)); }
 
 Vec3 inCamera(const Pose4& q, const SensorModel& sensor, const Vec3& p_W) {
   return (q.transform() * sensor.T_B_C).inverse() * p_W;
@@ -115,7 +101,8 @@ void WallFace::expectValid(const std::vector<Pose4>& samples, const Aabb& r_sear
     EXPECT_TRUE(checker_.isFree(q, UnknownPolicy::kBlocked));
     EXPECT_TRUE(seesPoint(q, cluster_.p_W, sensor_, map_));
     const Vec3 camera_W = (q.transform() * sensor_.T_B_C).translation();
-    EXPECT_LT(std::acos((camera_W - cluster_.p_W).normalized().dot(cluster_.normal_W)), deg(60));
+    EXPECT_LT(std::acos((camera_W - cluster_.p_W).normalized().dot(cluster_.normal_W)),
+              degToRad(60));
     EXPECT_NEAR(inCamera(q, sensor_, cluster_.p_W).x(), 0, 1e-9);  // centred horizontally
   }
 }

@@ -24,8 +24,6 @@ using conformance::GridMap;
 
 inline constexpr double kBudgetS = 5.0;
 
-double deg(double d);
-
 /// A ball of radius_m probed at its centre and 26 points on its surface:
 /// free when none is occupied (nor unknown when unknown blocks).
 class BallChecker final : public CollisionChecker {
