@@ -242,31 +242,39 @@ ParamSpecs sceneParamSpecs() {
   return specs;
 }
 
-Scene buildScene(const ParamSet& scene_params) {
-  const std::string& owner = scene_params.owner;
-  const std::string& mesh_value = scene_params.getString("mesh");
-  const std::string where = owner + ".mesh = '" + mesh_value + "'";
-  const auto fail = [&](const std::string& key, const std::string& value, const std::string& rule) {
-    return SceneError(owner + "." + key + " = " + value + ": " + rule + " (mesh '" + mesh_value +
-                      "')");
-  };
-  const double scale = scene_params.getDouble("scale");
-  const double yaw_rad = scene_params.getDouble("yaw_rad");
-  const std::string& up_axis = scene_params.getString("up_axis");
-  const std::vector<double>& position =
-      listParam(scene_params, "position_m", {3}, "needs 3 values (x, y, z)");
-  const std::vector<double>& box_min =
-      listParam(scene_params, "box_min_m", {0, 3}, "needs 3 values (x, y, z), or [] for a builtin");
-  const std::vector<double>& box_max =
-      listParam(scene_params, "box_max_m", {0, 3}, "needs 3 values (x, y, z), or [] for a builtin");
-  const std::vector<double>& start = listParam(
-      scene_params, "start", {0, 4}, "needs 4 values (x, y, z, yaw), or [] for a builtin");
-  if (box_min.empty() != box_max.empty()) {
-    throw fail(box_min.empty() ? "box_min_m" : "box_max_m", "[]",
-               "box_min_m and box_max_m must be given together");
-  }
+namespace {
 
-  Scene scene;
+/// How buildScene names a bad value: "scene.KEY = VALUE: RULE (mesh 'M')".
+class SceneRules {
+ public:
+  explicit SceneRules(const ParamSet& params)
+      : owner_(params.owner), mesh_(params.getString("mesh")) {}
+  SceneError fail(const std::string& key, const std::string& value, const std::string& rule) const {
+    return SceneError(owner_ + "." + key + " = " + value + ": " + rule + " (mesh '" + mesh_ + "')");
+  }
+  /// "scene.mesh = 'M'", the prefix of errors about the mesh itself.
+  std::string where() const { return owner_ + ".mesh = '" + mesh_ + "'"; }
+
+ private:
+  std::string owner_;
+  std::string mesh_;
+};
+
+/// The triangles, name, box and start of a builtin scene or a mesh file,
+/// before the pose is applied; the box and start given in the config win.
+RawMesh loadSceneData(const ParamSet& params, const SceneRules& rules, Scene& scene) {
+  const std::string& mesh_value = params.getString("mesh");
+  const std::string& up_axis = params.getString("up_axis");
+  const std::vector<double>& box_min =
+      listParam(params, "box_min_m", {0, 3}, "needs 3 values (x, y, z), or [] for a builtin");
+  const std::vector<double>& box_max =
+      listParam(params, "box_max_m", {0, 3}, "needs 3 values (x, y, z), or [] for a builtin");
+  const std::vector<double>& start =
+      listParam(params, "start", {0, 4}, "needs 4 values (x, y, z, yaw), or [] for a builtin");
+  if (box_min.empty() != box_max.empty()) {
+    throw rules.fail(box_min.empty() ? "box_min_m" : "box_max_m", "[]",
+                     "box_min_m and box_max_m must be given together");
+  }
   RawMesh raw;
   if (mesh_value.starts_with(kBuiltinPrefix)) {
     scene.name = mesh_value.substr(std::string(kBuiltinPrefix).size());
@@ -275,11 +283,11 @@ Scene buildScene(const ParamSet& scene_params) {
       std::string known;
       for (const std::string& name : builtinSceneNames())
         known += (known.empty() ? "" : ", ") + name;
-      throw SceneError(where + ": unknown builtin scene (known: " + known + ")");
+      throw SceneError(rules.where() + ": unknown builtin scene (known: " + known + ")");
     }
     if (up_axis != "z") {
-      throw fail("up_axis", "'" + up_axis + "'",
-                 "builtin scenes are z-up; up_axis is for mesh files");
+      throw rules.fail("up_axis", "'" + up_axis + "'",
+                       "builtin scenes are z-up; up_axis is for mesh files");
     }
     for (const Eigen::Vector3f& v : builtin->mesh.vertices)
       raw.vertices.push_back(v.cast<double>());
@@ -289,33 +297,37 @@ Scene buildScene(const ParamSet& scene_params) {
     scene.start = builtin->start;
   } else {
     const std::filesystem::path file(mesh_value);
-    if (box_min.empty()) throw fail("box_min_m", "[]", "required for a mesh file");
-    if (start.empty()) throw fail("start", "[]", "required for a mesh file");
+    if (box_min.empty()) throw rules.fail("box_min_m", "[]", "required for a mesh file");
+    if (start.empty()) throw rules.fail("start", "[]", "required for a mesh file");
     scene.name = file.stem().string();
-    raw = readMeshFile(file, where);
+    raw = readMeshFile(file, rules.where());
   }
   if (!box_min.empty()) {
     scene.box_W =
         Aabb{Vec3(box_min[0], box_min[1], box_min[2]), Vec3(box_max[0], box_max[1], box_max[2])};
   }
   if (!start.empty()) scene.start = Pose4{Vec3(start[0], start[1], start[2]), start[3]};
-  if ((scene.box_W.max.array() <= scene.box_W.min.array()).any()) {
-    throw fail("box_max_m", formatPoint(scene.box_W.max),
-               "must exceed box_min_m " + formatPoint(scene.box_W.min) + " on every axis");
-  }
+  return raw;
+}
 
+/// Scale, up axis, yaw, then position, as the `scene:` keys document.
+void placeMesh(const ParamSet& params, RawMesh& raw) {
+  const std::vector<double>& position =
+      listParam(params, "position_m", {3}, "needs 3 values (x, y, z)");
   Eigen::Matrix3d to_z_up = Eigen::Matrix3d::Identity();
-  if (up_axis == "y") to_z_up = Eigen::AngleAxisd(0.5 * std::numbers::pi, Vec3::UnitX()).matrix();
+  if (params.getString("up_axis") == "y") {
+    to_z_up = Eigen::AngleAxisd(0.5 * std::numbers::pi, Vec3::UnitX()).matrix();
+  }
   const Eigen::Matrix3d linear =
-      Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()).matrix() * scale * to_z_up;
+      Eigen::AngleAxisd(params.getDouble("yaw_rad"), Vec3::UnitZ()).matrix() *
+      params.getDouble("scale") * to_z_up;
   const Vec3 translation(position[0], position[1], position[2]);
   for (Vec3& v : raw.vertices) v = linear * v + translation;
+}
 
-  scene.mesh_W = cleanMesh(raw, scene.cleanup);
-  if (scene.mesh_W.triangles.empty()) {
-    throw SceneError(where + ": zero total area (all " +
-                     std::to_string(scene.cleanup.input_triangles) + " triangles are degenerate)");
-  }
+/// The mesh reaches into the box, and the start is inside the box and clear
+/// of the mesh.
+void checkPlacement(const Scene& scene, const SceneRules& rules) {
   const bool any_inside = std::any_of(
       scene.mesh_W.triangles.begin(), scene.mesh_W.triangles.end(), [&](const Eigen::Vector3i& t) {
         return triangleIntersectsBox(scene.mesh_W.vertices[t[0]].cast<double>(),
@@ -323,21 +335,43 @@ Scene buildScene(const ParamSet& scene_params) {
                                      scene.mesh_W.vertices[t[2]].cast<double>(), scene.box_W);
       });
   if (!any_inside) {
-    throw fail("box_min_m", formatBox(scene.box_W),
-               "no triangle of the mesh (bounds " + formatBox(scene.mesh_W.bounds()) +
-                   ") lies inside the box");
+    throw rules.fail("box_min_m", formatBox(scene.box_W),
+                     "no triangle of the mesh (bounds " + formatBox(scene.mesh_W.bounds()) +
+                         ") lies inside the box");
   }
   const std::vector<double> start_values{scene.start.p_W.x(), scene.start.p_W.y(),
                                          scene.start.p_W.z(), scene.start.yaw_rad};
   if (!scene.box_W.contains(scene.start.p_W)) {
-    throw fail("start", formatList(start_values), "outside the box " + formatBox(scene.box_W));
+    throw rules.fail("start", formatList(start_values),
+                     "outside the box " + formatBox(scene.box_W));
   }
   const double clearance_m = distanceToMesh(scene.mesh_W, scene.start.p_W);
   if (clearance_m < kMinStartClearance_m) {
-    throw fail("start", formatList(start_values),
-               "inside the structure or closer than " + formatNumber(kMinStartClearance_m) +
-                   " m to it (clearance " + formatNumber(clearance_m) + " m)");
+    throw rules.fail("start", formatList(start_values),
+                     "inside the structure or closer than " + formatNumber(kMinStartClearance_m) +
+                         " m to it (clearance " + formatNumber(clearance_m) + " m)");
   }
+}
+
+}  // namespace
+
+Scene buildScene(const ParamSet& scene_params) {
+  const SceneRules rules(scene_params);
+  // The list keys in their declared order: of several mistakes, the first is named.
+  listParam(scene_params, "position_m", {3}, "needs 3 values (x, y, z)");
+  Scene scene;
+  RawMesh raw = loadSceneData(scene_params, rules, scene);
+  if ((scene.box_W.max.array() <= scene.box_W.min.array()).any()) {
+    throw rules.fail("box_max_m", formatPoint(scene.box_W.max),
+                     "must exceed box_min_m " + formatPoint(scene.box_W.min) + " on every axis");
+  }
+  placeMesh(scene_params, raw);
+  scene.mesh_W = cleanMesh(raw, scene.cleanup);
+  if (scene.mesh_W.triangles.empty()) {
+    throw SceneError(rules.where() + ": zero total area (all " +
+                     std::to_string(scene.cleanup.input_triangles) + " triangles are degenerate)");
+  }
+  checkPlacement(scene, rules);
   return scene;
 }
 

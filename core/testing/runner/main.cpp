@@ -12,8 +12,10 @@
 #include <cstdlib>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "surfscout/host/error_report.hpp"
@@ -98,47 +100,58 @@ int badInput(const std::string& message) {
   return kExitBadInput;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Arguments {
   std::vector<std::string> libraries;
-  std::vector<char*> gtest_args{argv[0]};
+  std::vector<char*> gtest_args;
   double timeout_s = kDefaultTimeoutS;
+  bool help = false;
+};
+
+/// The command line, or the message of the first argument that is wrong.
+std::variant<Arguments, std::string> parseArguments(int argc, char** argv) {
+  Arguments args;
+  args.gtest_args.push_back(argv[0]);
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--timeout-s") {
       char* end = nullptr;
-      timeout_s = i + 1 < argc ? std::strtod(argv[++i], &end) : 0;
-      if (end == nullptr || *end != '\0' || !(timeout_s > 0) || timeout_s > 1e6) {
-        return badInput("--timeout-s needs a number of seconds in (0, 1e6]");
+      args.timeout_s = i + 1 < argc ? std::strtod(argv[++i], &end) : 0;
+      if (end == nullptr || *end != '\0' || !(args.timeout_s > 0) || args.timeout_s > 1e6) {
+        return std::string("--timeout-s needs a number of seconds in (0, 1e6]");
       }
     } else if (arg == "--library") {
       if (i + 1 >= argc || std::string(argv[i + 1]).starts_with("--")) {
-        return badInput("--library needs a path");
+        return std::string("--library needs a path");
       }
-      libraries.emplace_back(argv[++i]);
+      args.libraries.emplace_back(argv[++i]);
     } else if (arg.starts_with("--library=")) {
-      libraries.push_back(arg.substr(std::string("--library=").size()));
-      if (libraries.back().empty()) return badInput("--library needs a path");
+      args.libraries.push_back(arg.substr(std::string("--library=").size()));
+      if (args.libraries.back().empty()) return std::string("--library needs a path");
     } else if (arg.starts_with("--gtest_")) {
-      gtest_args.push_back(argv[i]);
+      args.gtest_args.push_back(argv[i]);
     } else if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      return 0;
+      args.help = true;
+      return args;
     } else {
-      return badInput("unknown argument '" + arg + "'");
+      return "unknown argument '" + arg + "'";
     }
   }
-  // The libraries under test load first; the default paths then provide the
-  // collaborators their plugins may build (a planner's sampler, say). A
-  // library already loaded is not loaded twice.
-  surfscout::PluginHost host;
+  return args;
+}
+
+/// The libraries under test load first; the default paths then provide the
+/// collaborators their plugins may build (a planner's sampler, say). A
+/// library already loaded is not loaded twice. Returns the canonical paths
+/// of the libraries under test, or nullopt after naming one that does not
+/// load or clashes with a default library.
+std::optional<std::vector<std::string>> loadPlugins(surfscout::PluginHost& host,
+                                                    const std::vector<std::string>& libraries) {
   std::vector<std::string> under_test;
   for (const auto& library : libraries) {
     if (!host.loadLibrary(library)) {
       std::cerr << "surfscout-conformance: cannot load " << library << ": "
                 << host.errors().back().reason << "\n";
-      return kExitBadInput;
+      return std::nullopt;
     }
     under_test.push_back(host.loadedLibraries().back());
   }
@@ -154,7 +167,7 @@ int main(int argc, char** argv) {
                   << "' of " << info->library << " is also registered by " << other->library
                   << " on the default paths; surfscout would refuse this library: rename the "
                      "plugin\n";
-        return kExitBadInput;
+        return std::nullopt;
       }
     }
   }
@@ -162,28 +175,50 @@ int main(int argc, char** argv) {
   for (const auto& e : host.errors()) {
     std::cerr << "surfscout-conformance: note: cannot load " << e.path << ": " << e.reason << "\n";
   }
+  return under_test;
+}
 
+/// Registers the suite of every plugin under test (all of them when none is
+/// named); returns how many, or -1 after naming a plugin without a suite.
+int registerSuites(const surfscout::PluginHost& host, const std::vector<std::string>& under_test) {
   int suites = 0;
   for (const auto* info : host.registry().list()) {
     const bool selected = under_test.empty() || std::find(under_test.begin(), under_test.end(),
                                                           info->library) != under_test.end();
     if (!selected) continue;
-    if (surfscout::conformance::registerSuite(host.registry(), *info)) {
-      ++suites;
-    } else {
+    if (!surfscout::conformance::registerSuite(host.registry(), *info)) {
       std::cerr << "surfscout-conformance: no suite for interface '"
                 << info->interface << "' (plugin " << info->name << ")\n";
-      return kExitBadInput;
+      return -1;
     }
+    ++suites;
   }
+  return suites;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto parsed = parseArguments(argc, argv);
+  if (const auto* message = std::get_if<std::string>(&parsed)) return badInput(*message);
+  Arguments& args = std::get<Arguments>(parsed);
+  if (args.help) {
+    std::cout << kUsage;
+    return 0;
+  }
+  surfscout::PluginHost host;
+  const auto under_test = loadPlugins(host, args.libraries);
+  if (!under_test) return kExitBadInput;
+  const int suites = registerSuites(host, *under_test);
+  if (suites < 0) return kExitBadInput;
   if (suites == 0) {
     std::cerr << "surfscout-conformance: no plugins registered, nothing to test\n";
     return kExitBadInput;
   }
-  int gtest_argc = static_cast<int>(gtest_args.size());
-  gtest_args.push_back(nullptr);  // argv[argc] must be null
-  testing::InitGoogleTest(&gtest_argc, gtest_args.data());
-  Watchdog watchdog(timeout_s);
+  int gtest_argc = static_cast<int>(args.gtest_args.size());
+  args.gtest_args.push_back(nullptr);  // argv[argc] must be null
+  testing::InitGoogleTest(&gtest_argc, args.gtest_args.data());
+  Watchdog watchdog(args.timeout_s);
   testing::UnitTest::GetInstance()->listeners().Append(new WatchdogListener(watchdog));
   const int result = RUN_ALL_TESTS();
   // A --gtest_filter that selects nothing would otherwise pass.
