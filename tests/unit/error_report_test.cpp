@@ -27,45 +27,38 @@ ErrorReport reportOf(const E& error) {
 }
 
 TEST(ErrorReport, EveryBadInputExitsTwoWithItsKind) {
-  EXPECT_EQ(reportOf(SceneError("m")).message, "scene error: m");
-  EXPECT_EQ(reportOf(GroundTruthError("m")).message, "scene error: m");
-  EXPECT_EQ(reportOf(RobotError("m")).message, "robot error: m");
-  EXPECT_EQ(reportOf(RegistryError("m")).message, "plugin error: m");
-  EXPECT_EQ(reportOf(ParamError("m")).message, "config error: m");
-  EXPECT_EQ(reportOf(ResultsFolderError("m")).message, "--out: m");
-  EXPECT_EQ(reportOf(PlyError("m")).message, "PLY error: m");
-  EXPECT_EQ(reportOf(SweepError("m")).message, "m");
+  EXPECT_EQ(reportOf(SceneError("m")).message(), "scene error: m");
+  EXPECT_EQ(reportOf(GroundTruthError("m")).message(), "scene error: m");
+  EXPECT_EQ(reportOf(RobotError("m")).message(), "robot error: m");
+  EXPECT_EQ(reportOf(RegistryError("m")).message(), "plugin error: m");
+  EXPECT_EQ(reportOf(ParamError("m")).message(), "config error: m");
+  EXPECT_EQ(reportOf(ResultsFolderError("m")).message(), "--out: m");
+  EXPECT_EQ(reportOf(PlyError("m")).message(), "PLY error: m");
+  EXPECT_EQ(reportOf(SweepError("m")).message(), "m");
   const ConfigError config({Diagnostic{"c.yaml", 3, 5, "planner.lambda", "-1", "number >= 0"}});
-  EXPECT_EQ(reportOf(config).message, config.what());
+  EXPECT_EQ(reportOf(config).message(), config.what());
   for (const auto& report :
        {reportOf(SceneError("m")), reportOf(RobotError("m")), reportOf(RegistryError("m")),
         reportOf(ParamError("m")), reportOf(ResultsFolderError("m")), reportOf(PlyError("m")),
         reportOf(SweepError("m")), reportOf(config)}) {
-    EXPECT_EQ(report.exit_code, kExitBadInput) << report.message;
+    EXPECT_EQ(report.exit_code, kExitBadInput) << report.message();
   }
 }
 
 TEST(ErrorReport, MisuseAndPluginFailuresExitThree) {
   const ErrorReport access = reportOf(ParamAccessError("planner: reads 'x'"));
-  EXPECT_EQ(access.message, "plugin failure: planner: reads 'x'");
+  EXPECT_EQ(access.message(), "plugin failure: planner: reads 'x'");
   EXPECT_EQ(access.exit_code, kExitRunFailed);
   EXPECT_EQ(reportOf(LifecycleError("plan() before setup()")).exit_code, kExitRunFailed);
   const ErrorReport failure = reportOf(PluginFailure("planner 'x': plan() threw: boom"));
-  EXPECT_EQ(failure.message, "plugin failure: planner 'x': plan() threw: boom");
+  EXPECT_EQ(failure.message(), "plugin failure: planner 'x': plan() threw: boom");
   EXPECT_EQ(failure.exit_code, kExitRunFailed);
   const ErrorReport other = reportOf(std::runtime_error("disk full"));
-  EXPECT_EQ(other.message, "error: disk full");
+  EXPECT_EQ(other.message(), "error: disk full");
   EXPECT_EQ(other.exit_code, kExitRunFailed);
   const ErrorReport odd = describeError(std::make_exception_ptr(42));
   EXPECT_EQ(odd.exit_code, kExitRunFailed);
-  EXPECT_NE(odd.message.find("not a std::exception"), std::string::npos);
-}
-
-TEST(ErrorReport, BadInputIsOneBase) {
-  EXPECT_TRUE(isInputError(std::make_exception_ptr(SceneError("m"))));
-  EXPECT_TRUE(isInputError(std::make_exception_ptr(ParamError("m"))));
-  EXPECT_FALSE(isInputError(std::make_exception_ptr(ParamAccessError("m"))));
-  EXPECT_FALSE(isInputError(std::make_exception_ptr(std::runtime_error("m"))));
+  EXPECT_NE(odd.message().find("not a std::exception"), std::string::npos);
 }
 
 TEST(CallPlugin, BadInputAndMisusePassThroughEverythingElseIsNamed) {

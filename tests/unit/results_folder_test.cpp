@@ -44,7 +44,7 @@ class ResultsFolder : public ::testing::Test {
     results.config_text = "scene: {mesh: builtin:quick}\n";
     results.overlays_json = "{}\n";
     results.log_text = "a log\n";
-    results.surface = {SurfacePoint{Vec3(1, 2, 3), Vec3::UnitZ(), 0.5}};
+    results.surface = &surface_;
     results.low_confidence = std::vector<SurfacePoint>{};
     mesh_.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     mesh_.triangles = {{0, 1, 2}};
@@ -59,6 +59,7 @@ class ResultsFolder : public ::testing::Test {
 
   fs::path dir_;
   TriangleMesh mesh_;
+  std::vector<SurfacePoint> surface_{SurfacePoint{Vec3(1, 2, 3), Vec3::UnitZ(), 0.5}};
   bool saw_metrics_while_writing_ = true;
 };
 

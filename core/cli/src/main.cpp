@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   } catch (...) {
     // A plugin may throw anything; std::terminate would lose the message.
     const ErrorReport report_of_error = describeError(std::current_exception());
-    std::cerr << report_of_error.message << "\n";
+    std::cerr << report_of_error.message() << "\n";
     return report_of_error.exit_code;
   }
   return 0;

@@ -9,16 +9,16 @@ ErrorReport describeError(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);
   } catch (const InputError& e) {
-    return {kExitBadInput, e.kind().empty() ? e.what() : e.kind() + ": " + e.what(), e.what()};
+    return {kExitBadInput, e.kind(), e.what()};
   } catch (const MisuseError& e) {
-    return {kExitRunFailed, std::string("plugin failure: ") + e.what(), e.what()};
+    return {kExitRunFailed, "plugin failure", e.what()};
   } catch (const PluginFailure& e) {
-    return {kExitRunFailed, std::string("plugin failure: ") + e.what(), e.what()};
+    return {kExitRunFailed, "plugin failure", e.what()};
   } catch (const std::exception& e) {
-    return {kExitRunFailed, std::string("error: ") + e.what(), e.what()};
+    return {kExitRunFailed, "error", e.what()};
   } catch (...) {
-    const std::string detail = "an exception that is not a std::exception (thrown by a plugin?)";
-    return {kExitRunFailed, "error: " + detail, detail};
+    return {kExitRunFailed, "error",
+            "an exception that is not a std::exception (thrown by a plugin?)"};
   }
 }
 
@@ -27,16 +27,6 @@ int reportCommandError(const std::string& prefix, const std::exception_ptr& erro
   const ErrorReport report = describeError(error);
   err << prefix << ": " << report.detail << "\n";
   return report.exit_code;
-}
-
-bool isInputError(const std::exception_ptr& error) {
-  try {
-    std::rethrow_exception(error);
-  } catch (const InputError&) {
-    return true;
-  } catch (...) {
-    return false;
-  }
 }
 
 }  // namespace surfscout

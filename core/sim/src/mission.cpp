@@ -294,7 +294,7 @@ void Mission::writeResults() {
       plugins_.call("map", "save()", [&] { plugins_.map().save(file); });
     };
   }
-  results.surface = reconstruction_;
+  results.surface = &reconstruction_;
   results.scene_mesh_W = &scene_.mesh_W;
   if (run.getBool("analyze_at_end")) results.low_confidence = lowConfidenceAtEnd();
   log_.info("results written to {}", fs::absolute(options_.out_dir).string());

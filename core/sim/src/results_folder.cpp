@@ -71,7 +71,7 @@ void writeRunResults(const std::filesystem::path& dir, const RunResults& results
   } else {
     fs::remove(dir / "octomap.bt");
   }
-  writeSurfacePly(dir / "surface.ply", results.surface);
+  writeSurfacePly(dir / "surface.ply", *results.surface);
   if (results.scene_mesh_W) {
     // The whole structure, uncropped, in W: what `surfscout report` draws (docs/reports.md).
     writeMeshPly(dir / "scene_mesh.ply", *results.scene_mesh_W,

@@ -4,6 +4,16 @@
 #include <sstream>
 
 namespace surfscout {
+namespace {
+
+/// "12.3 %" of a fraction in [0, 1].
+std::string percent(double fraction) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 100.0 * fraction << " %";
+  return out.str();
+}
+
+}  // namespace
 
 StopRules::StopRules(const ParamSet& run)
     : max_time_s_(run.getDouble("max_time_s")),
@@ -34,12 +44,6 @@ std::optional<Termination> StopRules::afterMotion(bool moved, const PlanResult& 
                                              " plans in a row; last: " + plan.message};
   }
   return std::nullopt;
-}
-
-std::string percent(double fraction) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(1) << 100.0 * fraction << " %";
-  return out.str();
 }
 
 }  // namespace surfscout

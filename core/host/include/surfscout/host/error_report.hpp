@@ -26,8 +26,11 @@ inline constexpr int kExitTestsFailed = 1;
 
 struct ErrorReport {
   int exit_code = kExitRunFailed;
-  std::string message;  // one or more lines, without the final newline
-  std::string detail;   // the error's own text, without the kind in front
+  std::string kind;    // "scene error", "plugin failure", ...; empty when the text says it
+  std::string detail;  // the error's own text: one or more lines, no final newline
+
+  /// "KIND: detail", or the detail alone when there is no kind.
+  std::string message() const { return kind.empty() ? detail : kind + ": " + detail; }
 };
 
 /// InputError: "KIND: what" (or "what" when it has no kind), kExitBadInput.
@@ -40,8 +43,5 @@ ErrorReport describeError(const std::exception_ptr& error);
 /// prints "PREFIX: detail" to `err` and returns describeError's exit code.
 int reportCommandError(const std::string& prefix, const std::exception_ptr& error,
                        std::ostream& err);
-
-/// Whether `error` is bad input (an InputError).
-bool isInputError(const std::exception_ptr& error);
 
 }  // namespace surfscout

@@ -35,13 +35,13 @@ void writeFileAtomically(const std::filesystem::path& file, const std::string& t
 /// touched (so that a plugin failing while the results are gathered leaves an
 /// earlier run's results as they were).
 struct RunResults {
-  std::string metrics_json;           // metrics.json: written last, the mark of a complete result
-  std::string trajectory_csv;         // trajectory.csv, header included
-  std::string resolved_yaml;          // config.resolved.yaml
-  std::string config_text;            // config.yaml as written; empty: none
-  std::string overlays_json;          // planner_overlays.json
-  std::string log_text;               // log.txt
-  std::vector<SurfacePoint> surface;  // surface.ply
+  std::string metrics_json;    // metrics.json: written last, the mark of a complete result
+  std::string trajectory_csv;  // trajectory.csv, header included
+  std::string resolved_yaml;   // config.resolved.yaml
+  std::string config_text;     // config.yaml as written; empty: none
+  std::string overlays_json;   // planner_overlays.json
+  std::string log_text;        // log.txt
+  const std::vector<SurfacePoint>* surface = nullptr;       // surface.ply; required, not owned
   std::optional<std::vector<SurfacePoint>> low_confidence;  // low_confidence.ply; none: none
   const TriangleMesh* scene_mesh_W = nullptr;               // scene_mesh.ply; not owned
   /// Writes octomap.bt's content to the path given (a temporary file); empty: none.

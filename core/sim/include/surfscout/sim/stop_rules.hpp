@@ -54,7 +54,4 @@ class StopRules {
   long long failures_ = 0;
 };
 
-/// "12.3 %" of a fraction in [0, 1].
-std::string percent(double fraction);
-
 }  // namespace surfscout
