@@ -164,9 +164,10 @@ class Run:
         self.box_max = np.array(box["box_max_m"], dtype=float)
         self.label = f"{self.scene} / {self.group}, seed {self.seed}"
 
-    def curve(self, key, zero_at_start):
-        """(t_s, value) rows of a coverage-curve metric; from (0, 0) when zero_at_start."""
-        points = [(p["t_s"], p[key]) for p in self.metrics["coverage_curve"] if key in p]
+    def curve(self, key, zero_at_start, along="t_s"):
+        """(along, value) rows of a coverage-curve metric, along time or path
+        length; from (0, 0) when zero_at_start."""
+        points = [(p[along], p[key]) for p in self.metrics["coverage_curve"] if key in p and along in p]
         if zero_at_start and (not points or points[0][0] > 0):
             points.insert(0, (0.0, 0.0))
         return np.array(points, dtype=float).reshape(-1, 2)
@@ -243,6 +244,61 @@ def plot_coverage(scene, groups, assets, name):
         ax.set_ylim(0, 1.02)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8, loc="lower right")
+    return save(fig, assets, name)
+
+
+def plot_progress(scene, groups, assets, name):
+    """Observable coverage against simulated time and against path length, per
+    planner (mean over seeds): which planner models the surface faster, and
+    whether it is by flying further or by flying better."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6), sharey=True, constrained_layout=True)
+    colors = group_colors(groups)
+    for ax, (along, xlabel, scale) in zip(axes, [("t_s", "simulated time [min]", 1 / 60),
+                                                   ("path_length_m", "path length [m]", 1.0)]):
+        for group, runs in groups.items():
+            curves = [r.curve("observable_coverage", True, along) for r in runs]
+            if any(len(c) < 2 for c in curves):
+                continue  # written before the curve recorded path lengths
+            x = np.linspace(0, max(c[-1, 0] for c in curves), CURVE_SAMPLES)
+            values = np.array([np.interp(x, c[:, 0], c[:, 1]) for c in curves])
+            ax.plot(x * scale, values.mean(axis=0), color=colors[group], label=group)
+        ax.set_xlabel(xlabel)
+        ax.set_xlim(left=0)
+        ax.set_ylim(0, 1.02)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("observable coverage")
+    axes[0].set_title(f"{scene}: observable coverage per minute")
+    axes[1].set_title(f"{scene}: ... and per metre flown")
+    axes[0].legend(fontsize=8, loc="lower right")
+    return save(fig, assets, name)
+
+
+MODE_FIGURES = [("time_s", "simulated time [min]", 1 / 60), ("path_m", "path [m]", 1.0),
+                ("new_surface_m2", "new reconstructed surface [m²]", 1.0)]
+
+
+def plot_modes(scene, groups, assets, name):
+    """Where the minutes went: per planner mode (metrics.json "modes"), the
+    time, metres and new reconstructed surface, mean over seeds."""
+    modes = sorted({m for runs in groups.values() for r in runs for m in r.metrics.get("modes", {})})
+    if not modes:
+        return None
+    fig, axes = plt.subplots(1, len(MODE_FIGURES), figsize=(13, 0.9 + 0.35 * len(modes) * max(1, len(groups) / 2)),
+                             sharey=True, constrained_layout=True)
+    colors = group_colors(groups)
+    height = 0.8 / len(groups)
+    for ax, (key, xlabel, scale) in zip(axes, MODE_FIGURES):
+        for i, (group, runs) in enumerate(groups.items()):
+            values = [np.mean([r.metrics.get("modes", {}).get(m, {}).get(key, 0.0) for r in runs]) * scale
+                      for m in modes]
+            y = np.arange(len(modes)) + (i - (len(groups) - 1) / 2) * height
+            ax.barh(y, values, height=height, color=colors[group], label=group)
+        ax.set_xlabel(xlabel)
+        ax.grid(axis="x", alpha=0.3)
+    axes[0].set_yticks(np.arange(len(modes)), modes, fontsize=8)
+    axes[0].invert_yaxis()
+    axes[0].set_title(f"{scene}: where the minutes went")
+    axes[0].legend(fontsize=8)
     return save(fig, assets, name)
 
 
@@ -413,7 +469,12 @@ def main(argv):
             figure(plot_coverage(scene, groups, assets, f"coverage_{s}.png"), f"{scene}: coverage over time"),
             figure(plot_histogram(scene, groups, assets, f"confidence_{s}.png"), f"{scene}: confidence histogram"),
             figure(plot_cpu(scene, groups, assets, f"cpu_{s}.png"), f"{scene}: CPU time per module"),
+            figure(plot_progress(scene, groups, assets, f"progress_{s}.png"),
+                   f"{scene}: observable coverage against time and path length"),
         ]
+        modes_plot = plot_modes(scene, groups, assets, f"modes_{s}.png")
+        if modes_plot:
+            plots.append(figure(modes_plot, f"{scene}: time, path and new surface per planner mode"))
         for g, (group, group_runs) in enumerate(groups.items()):
             run = representative(group_runs)
             mesh = read_mesh(run.dir / "scene_mesh.ply") if run.has_scene_mesh else None

@@ -15,6 +15,7 @@ foreach(entry
     "robot_test surfscout_sim"
     "collision_audit_test surfscout_sim"
     "flight_test surfscout_sim"
+    "mode_attribution_test surfscout_sim"
     "stop_rules_test surfscout_sim"
     "referee_test surfscout_sim surfscout_testing"
     "results_folder_test surfscout_sim"

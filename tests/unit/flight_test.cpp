@@ -77,6 +77,10 @@ TEST(Flight, YawLimitsASegmentThatTurnsMoreThanItMoves) {
   Flight flight(slowRobot(), 1.0, at(0, 0, 1), env);
   ASSERT_TRUE(flight.execute({at(0.1, 0, 1, 1.0)}, kInf));
   EXPECT_NEAR(flight.timeS(), 2.0, 1e-9);  // 1 rad at 0.5 rad/s beats 0.1 m at 0.2 m/s
+  // 0.5 s of the 2 s would have flown the 0.1 m; the yaw rate set the rest.
+  EXPECT_NEAR(flight.yawLimitedS(), 1.5, 1e-9);
+  ASSERT_TRUE(flight.execute({at(1.1, 0, 1, 1.0)}, kInf));
+  EXPECT_NEAR(flight.yawLimitedS(), 1.5, 1e-9) << "a segment the speed limit paces adds none";
 }
 
 TEST(Flight, ASegmentNotFreeIsRejectedWithoutMotion) {

@@ -80,6 +80,24 @@ json readJsonFile(const fs::path& file) {
   }
 }
 
+/// "modes" (optional: runs before it was recorded have none): per mode,
+/// non-negative figures; new surface may be negative (a model can drop a
+/// spurious crossing).
+void validateModes(const json& metrics, const std::string& where) {
+  if (!metrics.contains("modes")) return;
+  const json& modes = metrics.at("modes");
+  if (!modes.is_object()) throw InputError(where + ": key 'modes' must be an object");
+  for (const auto& mode : modes.items()) {
+    const std::string at = where + ": modes." + mode.key();
+    if (!mode.value().is_object()) throw InputError(at + " must be an object");
+    for (const char* key : {"path_m", "time_s", "yaw_limited_s"})
+      requireKey(mode.value(), key, Kind::kNonNegative, at);
+    for (const char* key : {"legs", "reversals"}) requireKey(mode.value(), key, Kind::kCount, at);
+    if (!mode.value().contains("new_surface_m2") || !mode.value().at("new_surface_m2").is_number())
+      throw InputError(at + ": key 'new_surface_m2' must be a number");
+  }
+}
+
 /// The keys the report shows, with their types; returns the box.
 Aabb validateMetrics(const json& metrics, const fs::path& file) {
   const std::string where = file.string();
@@ -107,9 +125,10 @@ Aabb validateMetrics(const json& metrics, const fs::path& file) {
     const std::string at = where + ": coverage_curve[" + std::to_string(i) + "]";
     if (!curve[i].is_object()) throw InputError(at + " must be an object");
     requireKey(curve[i], "t_s", Kind::kNonNegative, at);
-    // Every curve besides time is a share the report plots on [0, 1].
+    // Every curve besides time and path length is a share the report plots on [0, 1].
     for (const auto& item : curve[i].items()) {
-      if (item.key() != "t_s") requireKey(curve[i], item.key(), Kind::kFractionOrNull, at);
+      const bool along = item.key() == "t_s" || item.key() == "path_length_m";
+      requireKey(curve[i], item.key(), along ? Kind::kNonNegative : Kind::kFractionOrNull, at);
     }
     const double t_s = curve[i].at("t_s").get<double>();
     if (t_s < previous_s) {
@@ -118,6 +137,7 @@ Aabb validateMetrics(const json& metrics, const fs::path& file) {
     }
     previous_s = t_s;
   }
+  validateModes(metrics, where);
   const json& cpu = metrics.value("cpu_time_s", json());
   if (!cpu.is_object()) throw InputError(where + ": key 'cpu_time_s' must be an object");
   for (const auto& item : cpu.items())

@@ -52,6 +52,8 @@ void Flight::fly(const Pose4& target, double max_time_s, bool recheck) {
   const Vec3 delta = target.p_W - start.p_W;
   const double dyaw = wrapAngle(target.yaw_rad - start.yaw_rad);
   const double duration = durationTo(target);
+  const double yaw_limited_share =
+      duration > 0 ? 1.0 - delta.norm() / robot_.max_speed_mps / duration : 0.0;
   auto at = [&](double s) {
     Pose4 q;
     q.p_W = start.p_W + s * delta;
@@ -66,6 +68,7 @@ void Flight::fly(const Pose4& target, double max_time_s, bool recheck) {
     since_frame_s_ += step;
     q_ = at(elapsed / duration);
     time_s_ += step;
+    yaw_limited_s_ += yaw_limited_share * step;
     path_length_m_ += (q_.p_W - from.p_W).norm();
     if (environment_.stepCollides(from, q_)) ++counts_.collisions;
     if (since_frame_s_ >= frame_period_s_ - 1e-9) {

@@ -10,6 +10,7 @@
 #include "surfscout/sdk/timing.hpp"
 #include "surfscout/sim/flight.hpp"
 #include "surfscout/sim/mission_log.hpp"
+#include "surfscout/sim/mode_attribution.hpp"
 #include "surfscout/sim/progress.hpp"
 #include "surfscout/sim/referee.hpp"
 #include "surfscout/sim/robot.hpp"
@@ -38,6 +39,10 @@ class Mission final : private FlightEnvironment {
  private:
   void setUp();
   PlanResult planOnce();
+  LegSnapshot snapshot();
+  /// Runs the loop's own motion (escape, spin) and books it to `mode`.
+  template <typename Motion>
+  void ownMotion(const char* mode, Motion motion);
   void addCoveragePoint();
   void measureExplored();
   void end(const Termination& termination);
@@ -71,6 +76,7 @@ class Mission final : private FlightEnvironment {
   std::vector<SurfacePoint> reconstruction_;
   CoverageResult coverage_;
   std::vector<CoveragePoint> coverage_curve_;
+  ModeAttribution attribution_;
   double explored_fraction_ = 0;
   std::size_t plan_calls_ = 0;
   Termination termination_;
@@ -86,7 +92,7 @@ RunOutcome Mission::run() {
   const double curve_interval_s = run.getDouble("coverage_curve_interval_s");
   Schedule curve(curve_interval_s, curve_interval_s);
   flight_->capture();
-  if (run.getBool("initial_spin")) flight_->spin();
+  if (run.getBool("initial_spin")) ownMotion("look_around", [&] { flight_->spin(); });
   while (true) {
     const double t_s = flight_->timeS();
     if (curve.due(t_s)) {
@@ -103,11 +109,15 @@ RunOutcome Mission::run() {
       termination_ = *stop;
       break;
     }
-    if (!poseFree(flight_->pose())) flight_->escape();
+    if (!poseFree(flight_->pose())) ownMotion("escape", [&] { flight_->escape(); });
     const PlanResult plan = planOnce();
     auto stop = rules.onPlan(plan);
-    const bool moved = !stop && plan.status == PlanStatus::kPath &&
-                       flight_->execute(plan.waypoints, rules.maxTimeS());
+    bool moved = false;
+    if (!stop && plan.status == PlanStatus::kPath && !plan.waypoints.empty()) {
+      const LegSnapshot before = snapshot();
+      moved = flight_->execute(plan.waypoints, rules.maxTimeS());
+      attribution_.book(plan.mode, before, snapshot(), plan.waypoints.front().p_W);
+    }
     if (!stop) stop = rules.afterMotion(moved, plan);
     if (stop) {
       end(*stop);
@@ -116,7 +126,8 @@ RunOutcome Mission::run() {
     if (moved) continue;
     log_.info("plan {} gave no executable motion ({}): {}", plan_calls_, toString(plan.status),
               plan.message);
-    flight_->spin();  // look around: new measurements give the planner new options
+    // Look around: new measurements give the planner new options.
+    ownMotion("look_around", [&] { flight_->spin(); });
   }
   progress_.finish();
   addCoveragePoint();  // the final figures, also the curve's last point
@@ -178,6 +189,26 @@ PlanResult Mission::planOnce() {
   return plan;
 }
 
+LegSnapshot Mission::snapshot() {
+  LegSnapshot s;
+  s.t_s = flight_->timeS();
+  s.path_m = flight_->pathLengthM();
+  s.yaw_limited_s = flight_->yawLimitedS();
+  s.q = flight_->pose();
+  ScopedCpuTimer timer(cpu_s_, "attribution");
+  s.surface_m2 = plugins_.call("surface", "surfaceAreaM2()",
+                               [&] { return plugins_.surface().surfaceAreaM2(); });
+  return s;
+}
+
+template <typename Motion>
+void Mission::ownMotion(const char* mode, Motion motion) {
+  const LegSnapshot before = snapshot();
+  motion();
+  const LegSnapshot after = snapshot();
+  attribution_.book(mode, before, after, after.q.p_W);
+}
+
 void Mission::end(const Termination& termination) {
   measureExplored();
   termination_ = termination;
@@ -219,7 +250,8 @@ void Mission::addCoveragePoint() {
   reconstruction_ = plugins_.call("surface", "extract()",
                                   [&] { return plugins_.surface().extract(scene_.box_W); });
   coverage_ = referee_->coverage(reconstruction_);
-  coverage_curve_.push_back(CoveragePoint{flight_->timeS(), coverage_, explored_fraction_});
+  coverage_curve_.push_back(
+      CoveragePoint{flight_->timeS(), flight_->pathLengthM(), coverage_, explored_fraction_});
 }
 
 void Mission::measureExplored() {
@@ -274,6 +306,9 @@ RunMetrics Mission::metrics() {
   r.surface = &referee_->surface();
   r.coverage = coverage_;
   r.coverage_curve = coverage_curve_;
+  r.modes = attribution_.totals();
+  r.reconstructed_area_m2 = plugins_.call("surface", "surfaceAreaM2()",
+                                          [&] { return plugins_.surface().surfaceAreaM2(); });
   return r;
 }
 

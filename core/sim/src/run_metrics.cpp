@@ -26,10 +26,24 @@ json curveJson(const std::vector<CoveragePoint>& curve) {
   json out = json::array();
   for (const CoveragePoint& point : curve) {
     out.push_back(json{{"t_s", point.t_s},
+                       {"path_length_m", point.path_length_m},
                        {"surface_coverage", point.coverage.surface_coverage},
                        {"observable_coverage", point.coverage.observable_coverage},
                        {"avg_confidence", point.coverage.avg_confidence},
                        {"explored_free_fraction", point.explored_free_fraction}});
+  }
+  return out;
+}
+
+json modesJson(const std::map<std::string, ModeTotals>& modes) {
+  json out = json::object();
+  for (const auto& [mode, t] : modes) {
+    out[mode] = json{{"legs", t.legs},
+                     {"path_m", t.path_m},
+                     {"time_s", t.time_s},
+                     {"yaw_limited_s", t.yaw_limited_s},
+                     {"new_surface_m2", t.new_surface_m2},
+                     {"reversals", t.reversals}};
   }
   return out;
 }
@@ -67,6 +81,8 @@ std::string metricsJsonText(const RunMetrics& r) {
   metrics["ground_truth_points"] = r.coverage.gt_points;
   metrics["ground_truth_area_m2"] = r.surface->area_m2;
   metrics["coverage_curve"] = curveJson(r.coverage_curve);
+  metrics["reconstructed_area_m2"] = r.reconstructed_area_m2;
+  metrics["modes"] = modesJson(r.modes);
   return metrics.dump(2) + "\n";
 }
 

@@ -7,7 +7,8 @@
 // one, else the paper's 0.03125 m (Table I). When the plugin declares
 // `max_weight` (w_max), confidences must be exactly min(k, w_max) / w_max
 // after k identical frames; otherwise they must rise from one frame to two
-// and stay in [0, 1].
+// and stay in [0, 1]. surfaceAreaM2() must match the plane's area in view
+// (the sum of the pixels' footprints) within 10 %.
 
 #include <gtest/gtest.h>
 
@@ -234,6 +235,46 @@ void nothingOutsideTheBox(const Registry& registry, const std::string& plugin) {
   }
 }
 
+/// The area of the plane the frame sees: per pixel of ray r = (x, y, 1) at
+/// depth z, a footprint of z^2 / (fx fy |n . r|).
+double planeAreaInView(const DepthImage& frame) {
+  const Vec3 n_C = frame.T_W_C.linear().transpose() * planeNormal();
+  double area_m2 = 0;
+  for (int v = 0; v < kHeight; ++v) {
+    for (int u = 0; u < kWidth; ++u) {
+      const double z = frame.depth_m[static_cast<std::size_t>(v * kWidth + u)];
+      if (!(z > 0)) continue;
+      area_m2 += z * z /
+                 (frame.intrinsics.fx * frame.intrinsics.fy *
+                  std::abs(n_C.dot(frame.rayAtUnitDepth(u, v))));
+    }
+  }
+  return area_m2;
+}
+
+void areaIsThePlaneInView(const Registry& registry, const std::string& plugin) {
+  auto model = createSetUp(registry, plugin);
+  EXPECT_EQ(model->surfaceAreaM2(), 0.0) << "before any frame";
+  model->integrate(emptyFrame());
+  EXPECT_EQ(model->surfaceAreaM2(), 0.0) << "after a frame without returns";
+  // Within 4 m the plane is seen at less than 55 degrees from its normal:
+  // grazing views leave gaps between rays that no model is asked to fill.
+  DepthImage frame = planeFrame();
+  for (float& depth : frame.depth_m) {
+    if (depth > 4.0f) depth = DepthImage::kNoReturn;
+  }
+  model->integrate(frame);
+  const double expected_m2 = planeAreaInView(frame);
+  const double first_m2 = model->surfaceAreaM2();
+  EXPECT_NEAR(first_m2, expected_m2, 0.1 * expected_m2) << "after one frame of the plane";
+  EXPECT_EQ(model->surfaceAreaM2(), first_m2) << "asked twice";
+  model->integrate(frame);
+  EXPECT_NEAR(model->surfaceAreaM2(), first_m2, 0.01 * first_m2)
+      << "the same frame again adds confidence, not area";
+  model->reset();
+  EXPECT_EQ(model->surfaceAreaM2(), 0.0) << "after reset()";
+}
+
 void noReturnsAddNoSurface(const Registry& registry, const std::string& plugin) {
   auto model = createSetUp(registry, plugin);
   model->integrate(emptyFrame());
@@ -258,6 +299,7 @@ void callsBeforeSetupThrow(const Registry& registry, const std::string& plugin) 
   std::filesystem::remove(path);
   EXPECT_THROW(model->integrate(planeFrame()), LifecycleError);
   EXPECT_THROW(model->extract(modelBox()), LifecycleError);
+  EXPECT_THROW(model->surfaceAreaM2(), LifecycleError);
   EXPECT_THROW(model->save(path), LifecycleError);
   EXPECT_THROW(model->reset(), LifecycleError);
   EXPECT_FALSE(std::filesystem::exists(path));
@@ -307,6 +349,7 @@ void registerSurfaceModelSuite(const Registry& registry, const PluginInfo& info)
       {"ExtractStaysInTheRegion", &extractStaysInTheRegion},
       {"NothingOutsideTheBox", &nothingOutsideTheBox},
       {"NoReturnsAddNoSurface", &noReturnsAddNoSurface},
+      {"AreaIsThePlaneInView", &areaIsThePlaneInView},
       {"ResetEmptiesTheModel", &resetEmptiesTheModel},
       {"CallsBeforeSetupThrow", &callsBeforeSetupThrow},
       {"SaveWritesAReadablePly", &saveWritesAReadablePly},

@@ -101,6 +101,7 @@ class PatternPlanner final : public Planner {
       if (context_.checker->isSegmentFree(q_curr, target, UnknownPolicy::kBlocked)) {
         result.status = PlanStatus::kPath;
         result.waypoints = {target};
+        result.mode = "survey";
         result.message =
             "survey waypoint " + std::to_string(index_ + 1) + "/" + std::to_string(pattern_.size());
         return result;
@@ -108,6 +109,7 @@ class PatternPlanner final : public Planner {
       if (auto detour = branchTowards(q_curr, target)) {
         result.status = PlanStatus::kPath;
         result.waypoints = std::move(*detour);
+        result.mode = "survey_detour";
         result.message = "detour towards survey waypoint " + std::to_string(index_ + 1);
         return result;
       }

@@ -112,6 +112,7 @@ class RhNbvPlanner final : public Planner {
       first = static_cast<std::size_t>(tree.nodes[first].parent);
     result.status = PlanStatus::kPath;
     result.waypoints = {tree.nodes[first].q};
+    result.mode = "best_branch_edge";
     result.message = "best branch gain " + std::to_string(gains[best]) + " m^3";
     return result;
   }

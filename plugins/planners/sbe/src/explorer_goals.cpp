@@ -313,6 +313,7 @@ std::optional<InspectionExplorer::Goal> InspectionExplorer::relocationGoal(const
     relocated_W_.push_back(target.anchor_W);
     Goal goal;
     goal.q = target.q;
+    goal.mode = kRelocation;
     goal.r_search_W = inspectionRegion(q_curr, goal.q);
     goal.reason =
         "relocation to a frontier " + fmt1((target.q.p_W - q_curr.p_W).norm()) + " m away";

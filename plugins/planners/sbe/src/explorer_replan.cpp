@@ -5,6 +5,7 @@
 // not need.
 #include "inspection_explorer.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "dual_sampling.hpp"
@@ -48,16 +49,45 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
     ordered.waypoints = surface.path;
   }
 
+  std::vector<Waypoint> path;
   {
     ScopedCpuTimer timer(cpu_s_, "shortening");
-    path_ = shortened(ordered.waypoints, surface.clusters, frontier.frontiers);
+    path = labelled(shortened(ordered.waypoints, surface.clusters, frontier.frontiers), surface,
+                    frontier);
   }
-  path_.erase(path_.begin());  // q_curr itself
+  if (!path_.empty() && !path.empty()) {
+    // Churn: the new path sets off backwards from where the old one led.
+    const Vec3 old_heading = path_.front().q.p_W - q_curr.p_W;
+    const Vec3 new_heading = path.front().q.p_W - q_curr.p_W;
+    if (old_heading.dot(new_heading) < 0) ++counts_["churn_replans"];
+  }
+  path_ = std::move(path);
   known_frontier_.clear();
   for (const Vec3& c : frontier.cells) known_frontier_.insert(keyOf(c));
   ++counts_["replans"];
   replan_latency_.addSince(start);
   return !path_.empty();
+}
+
+std::vector<InspectionExplorer::Waypoint> InspectionExplorer::labelled(
+    const std::vector<Pose4>& waypoints, const SurfacePart& surface,
+    const FrontierPart& frontier) const {
+  const auto is_one_of = [](const Pose4& q, const std::vector<Pose4>& views) {
+    return std::any_of(views.begin(), views.end(),
+                       [&](const Pose4& v) { return v.p_W == q.p_W && v.yaw_rad == q.yaw_rad; });
+  };
+  std::vector<Waypoint> path;
+  const char* next_mode = goal_->mode;  // of the goal, the path's last waypoint
+  for (std::size_t i = waypoints.size(); i-- > 1;) {
+    if (is_one_of(waypoints[i], surface.views)) {
+      next_mode = kSurfaceTour;
+    } else if (is_one_of(waypoints[i], frontier.views)) {
+      next_mode = kFrontierViews;
+    }
+    path.push_back(Waypoint{waypoints[i], next_mode});
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
 }
 
 InspectionExplorer::SurfacePart InspectionExplorer::surfacePart(const Pose4& q_curr,

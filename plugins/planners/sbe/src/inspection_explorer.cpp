@@ -124,7 +124,9 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
     if (!replan(q_curr)) {
       if (path_.empty() && goal_->branch.size() > 1 && reached(q_curr, goal_->branch.front())) {
         // Fly the goal's own tree branch instead.
-        path_.assign(goal_->branch.begin() + 1, goal_->branch.end());
+        path_.clear();
+        for (auto q = goal_->branch.begin() + 1; q != goal_->branch.end(); ++q)
+          path_.push_back(Waypoint{*q, goal_->mode});
         ++counts_["branch_fallbacks"];
       } else if (path_.empty()) {
         result.status = PlanStatus::kFailed;
@@ -138,7 +140,8 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
     }
   }
   result.status = PlanStatus::kPath;
-  result.waypoints = {path_.front()};
+  result.waypoints = {path_.front().q};
+  result.mode = path_.front().mode;
   path_.erase(path_.begin());
   last_sent_ = result.waypoints.front();
   result.message = goal_->reason + ", " + std::to_string(path_.size()) + " waypoints left";

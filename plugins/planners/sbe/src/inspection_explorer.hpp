@@ -58,8 +58,14 @@ class InspectionExplorer final : public Planner {
 
  private:
   enum class GoalOutcome { kFound, kRetry, kDone };
+  // PlanResult::mode of the waypoints: what the robot flies them for.
+  static constexpr const char* kGoalFlight = "goal_flight";
+  static constexpr const char* kRelocation = "relocation";
+  static constexpr const char* kSurfaceTour = "surface_tour";
+  static constexpr const char* kFrontierViews = "frontier_views";
   struct Goal {
     Pose4 q;
+    const char* mode = kGoalFlight;       // kGoalFlight or kRelocation
     Aabb r_search_W;                      // where targets are looked for and samples may lie
     int next_sector = -1;                 // s_next, -1 in global mode
     std::string reason;                   // how it was chosen, for the log and messages
@@ -105,6 +111,12 @@ class InspectionExplorer final : public Planner {
     std::vector<Vec3> cells;
     std::vector<Vec3> frontiers;
     std::vector<Pose4> views;
+  };
+  /// A waypoint of the local path with what it is flown for: a view's own
+  /// mode, and the mode of the next view (or the goal) on the way to it.
+  struct Waypoint {
+    Pose4 q;
+    const char* mode = kGoalFlight;
   };
 
   // Goals (explorer_goals.cpp).
@@ -157,6 +169,9 @@ class InspectionExplorer final : public Planner {
   std::vector<Pose4> shortened(const std::vector<Pose4>& waypoints,
                                const std::vector<SurfaceCluster>& clusters,
                                const std::vector<Vec3>& frontiers) const;
+  /// The path after q_curr (waypoints[0]) with each waypoint's mode.
+  std::vector<Waypoint> labelled(const std::vector<Pose4>& waypoints, const SurfacePart& surface,
+                                 const FrontierPart& frontier) const;
 
   bool reached(const Pose4& a, const Pose4& b) const;
 
@@ -177,7 +192,7 @@ class InspectionExplorer final : public Planner {
   std::vector<Sector> sectors_;
   std::vector<bool> visited_;
   std::optional<Goal> goal_;
-  std::vector<Pose4> path_;  // waypoints still to fly towards goal_
+  std::vector<Waypoint> path_;  // waypoints still to fly towards goal_
   std::optional<Pose4> last_sent_;
   std::unordered_set<std::uint64_t> known_frontier_;  // frontier cells at the last replan
   SurfaceRegion surface_region_;                      // at the last replan

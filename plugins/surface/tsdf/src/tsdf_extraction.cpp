@@ -112,4 +112,39 @@ std::vector<SurfacePoint> TsdfVolume::extract(const Aabb& region_W) const {
   return points;
 }
 
+void TsdfVolume::markChanged(const BlockIndex& b) {
+  const std::lock_guard<std::mutex> lock(area_mutex_);
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) stale_area_.insert(BlockIndex{b.x + dx, b.y + dy, b.z + dz});
+    }
+  }
+}
+
+void TsdfVolume::clear() {
+  blocks_.clear();
+  const std::lock_guard<std::mutex> lock(area_mutex_);
+  stale_area_.clear();
+  block_area_m2_.clear();
+  area_m2_ = 0;
+}
+
+double TsdfVolume::surfaceAreaM2() const {
+  const std::lock_guard<std::mutex> lock(area_mutex_);
+  const double face_m2 = config_.voxel_size_m * config_.voxel_size_m;
+  std::vector<SurfacePoint> points;
+  for (const BlockIndex& b : stale_area_) {
+    double& area = block_area_m2_[b];
+    area_m2_ -= area;
+    area = 0;
+    if (!blocks_.count(b)) continue;
+    points.clear();
+    extractBlock(b, box_W_, points);
+    for (const SurfacePoint& p : points) area += face_m2 / p.normal_W.lpNorm<1>();
+    area_m2_ += area;
+  }
+  stale_area_.clear();
+  return std::max(area_m2_, 0.0);
+}
+
 }  // namespace surfscout::tsdf

@@ -364,6 +364,7 @@ IntegrationStats TsdfVolume::integrate(const DepthImage& frame) {
   for (std::size_t i = 0; i < touched.size(); ++i) {
     stats.voxels_updated += updated[i];
     if (fresh[i]) blocks_.emplace(touched[i], std::move(fresh[i]));
+    if (updated[i] > 0) markChanged(touched[i]);
   }
   return stats;
 }

@@ -99,6 +99,11 @@ class TsdfSurfaceModel final : public SurfaceModel {
     return volume_->extract(region_W);
   }
 
+  double surfaceAreaM2() const override {
+    lifecycle_.requireSetUp("surfaceAreaM2");
+    return volume_->surfaceAreaM2();
+  }
+
   void save(const std::filesystem::path& file) const override {
     lifecycle_.requireSetUp("save");
     writeSurfacePly(file, volume_->extract(volume_->box()));

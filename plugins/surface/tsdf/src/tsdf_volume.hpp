@@ -20,7 +20,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "surfscout/sdk/interfaces/surface_model.hpp"
@@ -91,7 +93,15 @@ class TsdfVolume {
   /// tetrahedra), with each vertex's confidence in `confidences`.
   TriangleMesh mesh(const Aabb& region_W, std::vector<double>& confidences) const;
 
-  void clear() { blocks_.clear(); }
+  /// Area of the zero crossings in the box, m^2: each crossing on an edge
+  /// along axis a stands for s^2 / |n|_1 of a surface with unit normal n,
+  /// which sums to the true area of a plane at any orientation. Blocks are
+  /// recounted only where integrate() changed them since the last call
+  /// (they and their 26 neighbours, whose crossings and normals read them).
+  /// Thread safe with the other const methods.
+  double surfaceAreaM2() const;
+
+  void clear();
   std::size_t blockCount() const { return blocks_.size(); }
   const Aabb& box() const { return box_W_; }
 
@@ -109,11 +119,20 @@ class TsdfVolume {
                     std::vector<SurfacePoint>& out) const;
   /// Blocks whose voxels (widened by one voxel) can meet region_W, sorted.
   std::vector<BlockIndex> blocksNear(const Aabb& region_W) const;
+  void markChanged(const BlockIndex& b);
 
   TsdfConfig config_;
   Aabb box_W_;
   BlockIndex box_lo_, box_hi_;  // inclusive voxel index range of the box
   BlockMap blocks_;
+
+  // surfaceAreaM2()'s bookkeeping: per-block areas, and the blocks whose
+  // area is stale. Guarded by area_mutex_: a const query updates them.
+  using BlockSet = std::unordered_set<BlockIndex, BlockIndexHash>;
+  mutable std::mutex area_mutex_;
+  mutable BlockSet stale_area_;
+  mutable std::unordered_map<BlockIndex, double, BlockIndexHash> block_area_m2_;
+  mutable double area_m2_ = 0;
 };
 
 }  // namespace surfscout::tsdf

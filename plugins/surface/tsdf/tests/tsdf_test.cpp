@@ -179,6 +179,32 @@ TEST_F(TsdfTest, SphereZeroCrossingsLieOnTheSphere) {
   EXPECT_LT(off_by_30_degrees, points.size() / 100) << "normals more than 30 degrees off";
 }
 
+double areaFromScratch(const std::vector<SurfacePoint>& points) {
+  double area_m2 = 0;
+  for (const SurfacePoint& p : points) area_m2 += kVoxel_m * kVoxel_m / p.normal_W.lpNorm<1>();
+  return area_m2;
+}
+
+TEST_F(TsdfTest, AreaKeptFrameByFrameEqualsACountFromScratch) {
+  // surfaceAreaM2() recounts only the blocks frames changed; asked between
+  // frames and at the end, it must equal a count over every point, and the
+  // sphere seen all round must come out near its true area.
+  auto model = createSetUp();
+  const std::vector<DepthImage> frames = viewsAround(&hitSphere, kSphereCenter_W);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    model->integrate(frames[i]);
+    if (i % 2 == 0) {
+      EXPECT_NEAR(model->surfaceAreaM2(), areaFromScratch(model->extract(kBox_W)), 1e-9)
+          << "after frame " << i;
+    }
+  }
+  const double area_m2 = model->surfaceAreaM2();
+  EXPECT_NEAR(area_m2, areaFromScratch(model->extract(kBox_W)), 1e-9);
+  const double sphere_m2 = 4 * std::numbers::pi * kSphereRadius_m * kSphereRadius_m;
+  EXPECT_GT(area_m2, 0.8 * sphere_m2) << "six views see most of the sphere";
+  EXPECT_LT(area_m2, 1.05 * sphere_m2);
+}
+
 TEST_F(TsdfTest, CuboidSeenFromKnownPosesIsReconstructedOnItsFaces) {
   auto model = createSetUp();
   for (const DepthImage& frame : viewsAround(&hitCuboid, kCuboid_W.center())) {

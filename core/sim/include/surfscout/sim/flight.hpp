@@ -67,6 +67,9 @@ class Flight {
   const Pose4& pose() const { return q_; }
   double timeS() const { return time_s_; }
   double pathLengthM() const { return path_length_m_; }
+  /// Seconds flown slower than the speed limit because the yaw rate set the
+  /// pace (a segment's duration beyond its distance / max speed).
+  double yawLimitedS() const { return yaw_limited_s_; }
   const FlightCounts& counts() const { return counts_; }
   /// "t_s,x_m,y_m,z_m,yaw_rad" rows, one per recorded pose (no header).
   const std::string& trajectoryCsv() const { return trajectory_; }
@@ -87,6 +90,7 @@ class Flight {
   double time_s_ = 0;
   double since_frame_s_ = 0;
   double path_length_m_ = 0;
+  double yaw_limited_s_ = 0;
   FlightCounts counts_;
   std::string trajectory_;
   std::vector<Pose4> recorded_;  // the trajectory's poses, for escapes

@@ -11,6 +11,7 @@
 #include "surfscout/eval/ground_truth.hpp"
 #include "surfscout/sdk/interfaces/planner.hpp"
 #include "surfscout/sim/flight.hpp"
+#include "surfscout/sim/mode_attribution.hpp"
 #include "surfscout/sim/scene.hpp"
 
 namespace surfscout {
@@ -18,6 +19,7 @@ namespace surfscout {
 /// One point of the coverage curve: the figures at simulated time t_s.
 struct CoveragePoint {
   double t_s = 0;
+  double path_length_m = 0;
   CoverageResult coverage;
   double explored_free_fraction = 0;
 };
@@ -40,6 +42,8 @@ struct RunMetrics {
   const SurfaceGroundTruth* surface = nullptr;       // not owned
   CoverageResult coverage;                           // the final figures
   std::vector<CoveragePoint> coverage_curve;
+  std::map<std::string, ModeTotals> modes;  // where the minutes went
+  double reconstructed_area_m2 = 0;         // SurfaceModel::surfaceAreaM2() at the end
 };
 
 /// metrics.json's text (two-space indented, a final newline).

@@ -55,6 +55,11 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kFailed;
   std::vector<Pose4> waypoints;
   std::string message;
+  /// What the waypoints are for, in snake_case (e.g. "goal_flight",
+  /// "surface_tour", "frontier_views", "relocation"). metrics.json ("modes")
+  /// attributes the metres, seconds and new surface of their flight to it, so
+  /// that a run shows where its minutes went; empty counts as "unlabelled".
+  std::string mode;
 };
 
 class Planner {

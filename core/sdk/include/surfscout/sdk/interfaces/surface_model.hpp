@@ -33,6 +33,11 @@ class SurfaceModel {
   virtual void integrate(const DepthImage& frame) = 0;
   /// Surface points inside region_W. Idempotent.
   virtual std::vector<SurfacePoint> extract(const Aabb& region_W) const = 0;
+  /// Area of the reconstructed surface in the box, m^2: what the frames have
+  /// modelled so far. The run loop attributes its growth to what the robot
+  /// was doing (metrics.json "modes"), so it must be cheap to ask after every
+  /// leg: keep it up to date from what integrate() changed, not by a rescan.
+  virtual double surfaceAreaM2() const = 0;
   virtual void save(const std::filesystem::path& file) const = 0;
   virtual void reset() = 0;
 };
