@@ -26,7 +26,8 @@ std::optional<Pose4> coverView(const Vec3& p_W, const SurfaceCluster& cluster,
                                const DualSamplingOptions& options, const VolumetricMap& map,
                                const CollisionChecker& checker, const SensorModel& sensor,
                                const Pose4& q_curr, const Pose4& q_goal, const Aabb& r_search_W) {
-  if (!r_search_W.contains(p_W)) return std::nullopt;
+  if (!r_search_W.contains(p_W) || (p_W - cluster.p_W).norm() < options.min_view_distance_m)
+    return std::nullopt;
   const double direct_m = (q_goal.p_W - q_curr.p_W).norm();
   const double detour_budget_m =
       std::max(options.max_detour_ratio * direct_m, direct_m + options.min_detour_allowance_m);
@@ -62,7 +63,9 @@ std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,
   const double cos_incidence = std::cos(degToRad(options.min_incidence_deg));
   const Vec3 n = cluster.normal_W.normalized();
   const auto [e1, e2] = basisAround(n);
-  const double r0_3 = std::pow(sensor.min_range_m, 3);
+  require(options.min_view_distance_m >= 0, "DualSamplingOptions::min_view_distance_m",
+          options.min_view_distance_m, "must not be negative");
+  const double r0_3 = std::pow(std::max(sensor.min_range_m, options.min_view_distance_m), 3);
   const double r1_3 = std::pow(sensor.max_range_m, 3);
 
   std::vector<Pose4> samples;

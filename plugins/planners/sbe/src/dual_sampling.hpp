@@ -31,11 +31,16 @@ struct DualSamplingOptions {
   /// ... or <= |q_curr q_goal| + this, whichever is larger (0: the paper's
   /// bound alone, which leaves nothing when q_goal is near q_curr).
   double min_detour_allowance_m = 0.0;
+  /// Views nearer the cluster point than this are not drawn (0: from the
+  /// sensor's min range, the paper's cover region). A view from afar sees
+  /// more of the surface around the cluster in the same frame.
+  double min_view_distance_m = 0.0;
 };
 
 /// The view of `cluster` with the body at p_W, when p_W is in its cover
 /// region: the yaw is yawCentering's, and the configuration must lie in
-/// r_search_W, meet the detour bound, see the point inside the frustum at an
+/// r_search_W, at least min_view_distance_m from the cluster point, meet the
+/// detour bound, see the point inside the frustum at an
 /// incidence below min_incidence_deg (both measured from the camera, not the
 /// body), be free (UnknownPolicy::kBlocked) and have a free line of sight.
 /// nullopt when any check fails. The checks of sampleCoverRegion and of tour
@@ -48,9 +53,9 @@ std::optional<Pose4> coverView(const Vec3& p_W, const SurfaceCluster& cluster,
 
 /// Uniform samples of the cover region of `cluster` (IV.D step 2): body
 /// positions drawn uniformly in volume in the cone of half-angle
-/// min_incidence_deg about the cluster normal, between the sensor's min and
-/// max range from the cluster point, each kept when coverView accepts it.
-/// Stops at samples_per_cluster accepted or max_attempts draws. Empty when
+/// min_incidence_deg about the cluster normal, between the sensor's min range
+/// (or min_view_distance_m, if larger) and its max range from the cluster point, each kept when
+/// coverView accepts it. Stops at samples_per_cluster accepted or max_attempts draws. Empty when
 /// nothing is feasible: the caller drops the cluster. Throws
 /// std::invalid_argument for options out of range.
 std::vector<Pose4> sampleCoverRegion(const SurfaceCluster& cluster,

@@ -7,8 +7,10 @@
 namespace surfscout {
 namespace {
 
-/// The keys of both variants.
-void addCommonParams(ParamSpecs& specs) {
+/// The keys of both variants. Deviations from the papers that were measured
+/// to help `sbe` (docs/planners.md) are on by default there only, so that
+/// `online_insp` stays the 2017 method unless asked.
+void addCommonParams(ParamSpecs& specs, bool sbe) {
   specs.plugin("sampler", "sampler", "rrt", "Tree sampler of the goal search (IV.B)")
       .plugin("tour_solver", "tour_solver", "two_opt",
               "TSP solver: sector order (IV.A) and the order of the inspection views (IV.D 5)")
@@ -22,7 +24,21 @@ void addCommonParams(ParamSpecs& specs) {
             "Visible unknown volume a goal must see; below it the search region counts as "
             "explored")
       .integer("front_threshold", 100, 0, 1000000, "",
-               "θ_front: replan the local path when more new frontier cells appeared (Table I)")
+               "θ_front: replan the local path when more new frontier points (or cells, "
+               "front_threshold_counts) appeared (Table I)")
+      .text("front_threshold_counts", "cells", {"cells", "points"},
+            "What θ_front counts: new frontier cells of the map (nearly every leg replans, "
+            "keeping the tour current) or new frontier points X_front, one per cube of "
+            "frontier_point_spacing_m (the paper's; measured worse, docs/planners.md)")
+      .boolean("plan_headings", sbe,
+               "Between views, split legs every heading_spacing_m and turn the camera to the most "
+               "visible unknown volume the yaw rate allows (false = the paper: keep the yaw the "
+               "leg began with)")
+      .boolean("spin_at_goals", false,
+               "Turn a full circle in place (four checked quarter turns) at every goal reached "
+               "(false = the paper: fly on to the next goal)")
+      .real("heading_spacing_m", 1.5, 0.1, 100.0, "m",
+            "Leg length at which plan_headings adds a waypoint with its own heading")
       .real("surface_region_distance_m", 1.0, 0.0, 10.0, "m",
             "Cells within this distance of an occupied cell form the surface-containing "
             "region; frontiers there are left to the surface part")
@@ -107,6 +123,9 @@ void addSurfaceParams(ParamSpecs& specs) {
       .integer("min_cluster_size", 5, 1, 1000000, "", "Smaller surface clusters are dropped")
       .integer("samples_per_cluster", 10, 1, 10000, "", "Dual samples wanted per cluster")
       .integer("dual_max_attempts", 300, 1, 1000000, "", "Dual-sampling draws per cluster")
+      .real("min_view_distance_m", 0.0, 0.0, 100.0, "m",
+            "Dual samples (surface views) lie at least this far from their cluster (0 = from "
+            "the sensor's min range, the paper's cover region)")
       .real("max_detour_ratio", 1.5, 1.0, 100.0, "",
             "Dual samples with |q_curr q| + |q q_goal| above this times |q_curr q_goal| are "
             "rejected")
@@ -121,7 +140,7 @@ using sbe_internal::fmt1;
 
 ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
   ParamSpecs specs;
-  addCommonParams(specs);
+  addCommonParams(specs, with_sectors && with_surface);
   if (with_sectors) addSectorParams(specs);
   if (with_surface) addSurfaceParams(specs);
   return specs;
@@ -135,6 +154,10 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
   o.sampler_budget_s = p.getDouble("sampler_budget_s");
   o.min_gain_m3 = p.getDouble("min_gain_m3");
   o.front_threshold = static_cast<int>(p.getInt("front_threshold"));
+  o.front_threshold_counts_cells = p.getString("front_threshold_counts") == "cells";
+  o.plan_headings = p.getBool("plan_headings");
+  o.spin_at_goals = p.getBool("spin_at_goals");
+  o.heading_spacing_m = p.getDouble("heading_spacing_m");
   o.surface_region_distance_m = p.getDouble("surface_region_distance_m");
   o.frontier_point_spacing_m = p.getDouble("frontier_point_spacing_m");
   o.inspection_margin_m = p.getDouble("inspection_margin_m");
@@ -174,6 +197,7 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     o.dual.max_attempts = static_cast<int>(p.getInt("dual_max_attempts"));
     o.dual.max_detour_ratio = p.getDouble("max_detour_ratio");
     o.dual.min_detour_allowance_m = p.getDouble("min_detour_allowance_m");
+    o.dual.min_view_distance_m = p.getDouble("min_view_distance_m");
   }
   if (o.max_goal_tree_nodes < o.goal_tree_nodes) {
     throw ParamError(p.owner + ".max_goal_tree_nodes = " + std::to_string(o.max_goal_tree_nodes) +

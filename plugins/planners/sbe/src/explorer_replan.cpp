@@ -55,6 +55,10 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
     path = labelled(shortened(ordered.waypoints, surface.clusters, frontier.frontiers), surface,
                     frontier);
   }
+  {
+    ScopedCpuTimer timer(cpu_s_, "headings");
+    path = withHeadings(q_curr, std::move(path));
+  }
   if (!path_.empty() && !path.empty()) {
     // Churn: the new path sets off backwards from where the old one led.
     const Vec3 old_heading = path_.front().q.p_W - q_curr.p_W;
@@ -63,7 +67,7 @@ bool InspectionExplorer::replan(const Pose4& q_curr) {
   }
   path_ = std::move(path);
   known_frontier_.clear();
-  for (const Vec3& c : frontier.cells) known_frontier_.insert(keyOf(c));
+  for (const std::uint64_t key : frontierKeys(frontier.cells)) known_frontier_.insert(key);
   ++counts_["replans"];
   replan_latency_.addSince(start);
   return !path_.empty();
@@ -79,12 +83,15 @@ std::vector<InspectionExplorer::Waypoint> InspectionExplorer::labelled(
   std::vector<Waypoint> path;
   const char* next_mode = goal_->mode;  // of the goal, the path's last waypoint
   for (std::size_t i = waypoints.size(); i-- > 1;) {
+    bool view = true;
     if (is_one_of(waypoints[i], surface.views)) {
       next_mode = kSurfaceTour;
     } else if (is_one_of(waypoints[i], frontier.views)) {
       next_mode = kFrontierViews;
+    } else {
+      view = false;
     }
-    path.push_back(Waypoint{waypoints[i], next_mode});
+    path.push_back(Waypoint{waypoints[i], next_mode, view});
   }
   std::reverse(path.begin(), path.end());
   return path;

@@ -18,8 +18,19 @@ bool InspectionExplorer::sees(const Pose4& q, const SurfaceCluster& cluster) con
                           context_.sensor, *context_.map);
 }
 
-std::uint64_t InspectionExplorer::keyOf(const Vec3& p_W) const {
-  return packCellKey(cellIndex(p_W, context_.map->resolution()));
+std::vector<std::uint64_t> InspectionExplorer::frontierKeys(
+    const std::vector<Vec3>& cells_W) const {
+  // θ_front counts frontier points; X_front holds one per bin of
+  // frontier_point_spacing_m, so a new bin is a new point.
+  const double spacing_m = options_.front_threshold_counts_cells
+                               ? context_.map->resolution()
+                               : options_.frontier_point_spacing_m;
+  std::vector<std::uint64_t> keys;
+  keys.reserve(cells_W.size());
+  for (const Vec3& c : cells_W) keys.push_back(packCellKey(cellIndex(c, spacing_m)));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
 }
 
 SurfaceRegion InspectionExplorer::surfaceRegion(const Aabb& region_W) const {

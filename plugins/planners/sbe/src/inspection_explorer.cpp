@@ -1,7 +1,10 @@
 #include "inspection_explorer.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <utility>
+
+#include "surfscout/sdk/interfaces/collision_checker.hpp"
 
 #include "surfscout/sdk/registry.hpp"
 
@@ -97,6 +100,24 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
                         goal_->surface_targets_W.end());
     goal_.reset();
     ++counts_["goals_reached"];
+    spin_turns_left_ = options_.spin_at_goals ? kSpinTurns : 0;
+  }
+  if (spin_turns_left_ > 0) {
+    // A turn in place shows a new frame's worth every 29 degrees, more new
+    // surface per second than flying does (docs/planners.md).
+    --spin_turns_left_;
+    Pose4 turned = q_curr;
+    turned.yaw_rad = wrapAngle(q_curr.yaw_rad + 2.0 * std::numbers::pi / kSpinTurns);
+    if (context_.checker->isSegmentFree(q_curr, turned, UnknownPolicy::kBlocked)) {
+      ++counts_["spin_turns"];
+      result.status = PlanStatus::kPath;
+      result.waypoints = {turned};
+      result.mode = "look_around";
+      result.message = "looking around at the goal reached";
+      last_sent_ = turned;
+      return result;
+    }
+    spin_turns_left_ = 0;
   }
   if (!goal_) {
     std::string message;
@@ -116,8 +137,8 @@ PlanResult InspectionExplorer::plan(const Pose4& q_curr) {
   std::size_t fresh = 0;
   if (!path_.empty()) {  // an empty path is replanned anyway
     ScopedCpuTimer timer(cpu_s_, "frontier_check");
-    for (const Vec3& cell : frontierCells(goal_->r_search_W, surface_region_))
-      fresh += known_frontier_.count(keyOf(cell)) ? 0 : 1;
+    for (const std::uint64_t key : frontierKeys(frontierCells(goal_->r_search_W, surface_region_)))
+      fresh += known_frontier_.count(key) ? 0 : 1;
   }
   if (path_.empty() || fresh > static_cast<std::size_t>(options_.front_threshold)) {
     if (!path_.empty()) ++counts_["replans_by_new_frontiers"];

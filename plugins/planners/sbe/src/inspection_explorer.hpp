@@ -117,6 +117,7 @@ class InspectionExplorer final : public Planner {
   struct Waypoint {
     Pose4 q;
     const char* mode = kGoalFlight;
+    bool view = false;  // a surface or frontier view, whose yaw is what it sees by
   };
 
   // Goals (explorer_goals.cpp).
@@ -158,7 +159,9 @@ class InspectionExplorer final : public Planner {
   /// X_front: the frontier cells binned on a grid of frontier_point_spacing_m,
   /// one cell per bin (the one nearest the bin's mean).
   std::vector<Vec3> frontierPoints(const std::vector<Vec3>& cells_W) const;
-  std::uint64_t keyOf(const Vec3& p_W) const;
+  /// The frontier points (front_threshold_counts = points) or cells the
+  /// given frontier cells fall in, as sorted unique grid keys.
+  std::vector<std::uint64_t> frontierKeys(const std::vector<Vec3>& cells_W) const;
 
   // The local path (explorer_replan.cpp).
   bool replan(const Pose4& q_curr);
@@ -172,6 +175,12 @@ class InspectionExplorer final : public Planner {
   /// The path after q_curr (waypoints[0]) with each waypoint's mode.
   std::vector<Waypoint> labelled(const std::vector<Pose4>& waypoints, const SurfacePart& surface,
                                  const FrontierPart& frontier) const;
+
+  // Headings (explorer_headings.cpp).
+  /// `path` with its legs split every heading_spacing_m and each waypoint
+  /// that is not a view (nor the goal) facing the most visible unknown volume
+  /// the yaw rate allows; unchanged when plan_headings is off.
+  std::vector<Waypoint> withHeadings(const Pose4& q_curr, std::vector<Waypoint> path) const;
 
   bool reached(const Pose4& a, const Pose4& b) const;
 
@@ -194,9 +203,11 @@ class InspectionExplorer final : public Planner {
   std::optional<Goal> goal_;
   std::vector<Waypoint> path_;  // waypoints still to fly towards goal_
   std::optional<Pose4> last_sent_;
-  std::unordered_set<std::uint64_t> known_frontier_;  // frontier cells at the last replan
+  std::unordered_set<std::uint64_t> known_frontier_;  // frontierKeys at the last replan
   SurfaceRegion surface_region_;                      // at the last replan
   int empty_goals_ = 0;
+  static constexpr int kSpinTurns = 4;  // quarter turns of a look around
+  int spin_turns_left_ = 0;
   std::vector<SurfaceCluster> goal_clusters_;
   /// lowConfidence() of the current plan() call: the region and its points.
   std::optional<std::pair<Aabb, std::vector<SurfacePoint>>> analysis_cache_;

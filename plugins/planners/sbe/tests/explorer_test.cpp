@@ -169,6 +169,61 @@ TEST_F(ExplorerBehaviour, GoalLeadsTowardsTheNextSector) {
   EXPECT_EQ(stats.at("surface_part_active"), 0);  // no surface model in the context
 }
 
+/// The legs of the plan() calls from the start while the map stays as it is
+/// (the robot teleported to each waypoint), with their modes.
+std::vector<std::pair<Pose4, std::string>> flyPlan(Planner& planner, Pose4 q, int calls) {
+  std::vector<std::pair<Pose4, std::string>> legs;
+  for (int i = 0; i < calls; ++i) {
+    const PlanResult plan = planner.plan(q);
+    if (plan.status != PlanStatus::kPath) break;
+    for (const Pose4& w : plan.waypoints) legs.emplace_back(w, plan.mode);
+    q = plan.waypoints.back();
+  }
+  return legs;
+}
+
+TEST_F(ExplorerBehaviour, LegsAreLabelledAndHeadedForTheUnknownWithinTheYawRate) {
+  // The relocation of RelocatesToAFrontierOutOfTheTreesReach: a long flight
+  // round a wall to the unknown behind it.
+  map_.fill(kBox, CellState::kFree);
+  hideUnknownBlockBehindAWall();
+  const auto fly = [&](bool headings) {
+    auto planner =
+        make("online_insp",
+             {{"plan_headings", headings}, {"goal_tree_nodes", 4LL}, {"max_goal_tree_nodes", 4LL}});
+    return flyPlan(*planner, start_, 40);
+  };
+  const auto with = fly(true);
+  const auto without = fly(false);
+  ASSERT_GT(with.size(), 2u);
+  ASSERT_GT(without.size(), 2u);
+  EXPECT_TRUE(std::any_of(with.begin(), with.end(), [](const auto& leg) {
+    return leg.second == "relocation";
+  })) << "the last legs lead to the relocation goal";
+  const SensorModel sensor = conformance::forwardDepthCamera();
+  double longest_with = 0, longest_without = 0, seen_with = 0, seen_without = 0;
+  Pose4 from = start_;
+  for (const auto& [q, mode] : with) {
+    EXPECT_THAT((std::vector<std::string>{"goal_flight", "frontier_views", "relocation"}),
+                testing::Contains(mode));
+    longest_with = std::max(longest_with, (q.p_W - from.p_W).norm());
+    seen_with += map_.visibleUnknownVolume(q, sensor, kBox);
+    from = q;
+  }
+  from = start_;
+  for (const auto& [q, mode] : without) {
+    longest_without = std::max(longest_without, (q.p_W - from.p_W).norm());
+    seen_without += map_.visibleUnknownVolume(q, sensor, kBox);
+    from = q;
+  }
+  // Legs are split every heading_spacing_m (1.5 m), so none reaches 3 m.
+  EXPECT_LT(longest_with, 3.0);
+  EXPECT_GT(longest_without, 3.0) << "the scene must have a long leg for the split to show";
+  EXPECT_GT(seen_with / static_cast<double>(with.size()),
+            seen_without / static_cast<double>(without.size()))
+      << "waypoints facing the unknown see more of it on average";
+}
+
 TEST_F(ExplorerBehaviour, ATrappedRobotRetriesWithoutGivingUpSectors) {
   // Only a pocket around the start is known free: no tree edge can leave it.
   map_.fill(Aabb{start_.p_W - Vec3::Constant(0.5), start_.p_W + Vec3::Constant(0.5)},

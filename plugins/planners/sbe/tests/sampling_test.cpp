@@ -238,6 +238,24 @@ TEST_F(WallFace, CoverViewAcceptsTheSamplesAndNothingTheyAvoid) {
       coverView(Vec3(11, 6, 5), cluster_, options, map_, checker_, sensor_, q_a, q_b, box_));
 }
 
+TEST_F(WallFace, ViewsKeepTheirMinimumDistance) {
+  DualSamplingOptions options;
+  options.min_view_distance_m = 5.0;
+  const auto samples = sample(box_, 1, options);
+  ASSERT_FALSE(samples.empty());
+  expectValid(samples, box_);
+  for (const Pose4& q : samples) EXPECT_GE((q.p_W - cluster_.p_W).norm(), 5.0);
+  // The defaults draw nearer views too, so the bound is what keeps them out.
+  const auto near = sample(box_, 1);
+  EXPECT_TRUE(std::any_of(near.begin(), near.end(),
+                          [&](const Pose4& q) { return (q.p_W - cluster_.p_W).norm() < 5.0; }));
+  const Vec3 in_front(9, 10, 5);  // 3 m from the cluster
+  EXPECT_FALSE(
+      coverView(in_front, cluster_, options, map_, checker_, sensor_, q_curr_, q_goal_, box_));
+  options.min_view_distance_m = -1;
+  EXPECT_THROW(sample(box_, 1, options), std::invalid_argument);
+}
+
 TEST_F(WallFace, SameSeedSameSamples) {
   const auto a = sample(box_, 9);
   const auto b = sample(box_, 9);

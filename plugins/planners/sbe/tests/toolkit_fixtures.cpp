@@ -87,10 +87,11 @@ WallFace::WallFace() : map_(0.3), checker_(map_) {
   cluster_.normal_W = -Vec3::UnitX();
 }
 
-std::vector<Pose4> WallFace::sample(const Aabb& r_search, std::uint64_t seed) {
+std::vector<Pose4> WallFace::sample(const Aabb& r_search, std::uint64_t seed,
+                                    const DualSamplingOptions& options) {
   Rng rng(seed);
-  return sampleCoverRegion(cluster_, DualSamplingOptions{}, map_, checker_, sensor_, q_curr_,
-                           q_goal_, r_search, rng);
+  return sampleCoverRegion(cluster_, options, map_, checker_, sensor_, q_curr_, q_goal_, r_search,
+                           rng);
 }
 
 void WallFace::expectValid(const std::vector<Pose4>& samples, const Aabb& r_search) {

@@ -78,7 +78,8 @@ class WallFace : public testing::Test {
  protected:
   WallFace();
 
-  std::vector<Pose4> sample(const Aabb& r_search, std::uint64_t seed = 1);
+  std::vector<Pose4> sample(const Aabb& r_search, std::uint64_t seed = 1,
+                            const DualSamplingOptions& options = {});
   void expectValid(const std::vector<Pose4>& samples, const Aabb& r_search);
 
   Aabb box_{Vec3(0, 0, 0), Vec3(20, 20, 10)};
