@@ -11,3 +11,7 @@ planners:
   - {name: rh_nbv, label: RH-NBV}
   - {name: pattern, label: pattern}
 seeds: {from: 1, to: 3}
+# The box is two-thirds explored after the first frames, so the 90 % rule says
+# little here: every planner runs to its own done rule, as the demo does.
+set:
+  run.stop_explored_fraction: 1.0

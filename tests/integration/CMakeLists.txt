@@ -8,9 +8,11 @@ foreach(case version plugins validate_five_mistakes validate_configs bad_set bad
 endforeach()
 
 # Every planner on the quick scene (tests/integration/planner_run_test.sh); the
-# last number is the surface coverage it must reach with the whole box explored
-# (a regression guard for the seed used; the comparisons are the slow tests).
-foreach(entry "sbe 0.65" "online_insp 0" "rh_nbv 0" "pattern 0")
+# last number is the surface coverage it must reach by its done rule (a
+# regression guard for the seed used: sbe reached 0.952 with seed 2, and
+# 0.974 and 0.964 with seeds 1 and 3, on 2026-12-21 (docs/planners.md); the
+# comparisons are the slow tests).
+foreach(entry "sbe 0.90" "online_insp 0" "rh_nbv 0" "pattern 0")
   separate_arguments(entry)
   list(GET entry 0 planner)
   list(GET entry 1 min_coverage)

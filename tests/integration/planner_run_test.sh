@@ -14,11 +14,11 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 config="$src/configs/quick_$planner.yaml"
 [ -f "$config" ] || fail "no config $config"
-# Explore the whole box (0.99) so the surface part has time to act; 900 s
-# simulated bounds the run.
+# Run to the planner's own done rule (no explored-fraction stop), as the demo
+# does, so the surface part has time to act; 900 s simulated bounds the run.
 for r in a b; do
   "$bin" run "$config" --seed 2 --out "$work/$r" --no-progress \
-    --set run.stop_explored_fraction=0.99 --set run.max_time_s=900 > "$work/$r.log" 2>&1 \
+    --set run.stop_explored_fraction=1.0 --set run.max_time_s=900 > "$work/$r.log" 2>&1 \
     || { cat "$work/$r.log"; fail "run $r exited non-zero"; }
 done
 cmp "$work/a/trajectory.csv" "$work/b/trajectory.csv" || fail "same seed, different trajectory"

@@ -244,8 +244,8 @@ PY
     summary=$(cat "$work/quick/summary.md")
     [[ "$summary" == *"12 of 12 runs finished"* ]] || fail "not every run finished"
     [[ "$summary" == *"| collisions (total) | 0 | 0 | 0 | 0 |"* ]] || fail "collisions"
-    stopped="| stopped by | explored_fraction 3 | explored_fraction 3 | explored_fraction 3 | explored_fraction 3 |"
-    [[ "$summary" == *"$stopped"* ]] || fail "every run must reach the stop rule"
+    stopped="| stopped by | planner_done 3 | planner_done 3 | planner_done 3 | planner_done 3 |"
+    [[ "$summary" == *"$stopped"* ]] || fail "every run must reach its planner's done rule"
     # ... and the report of the sweep (its browser check is report.browser).
     "$bin" report "$work/quick" > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "report"; }
     [ -s "$work/quick/report.html" ] || fail "no report.html"

@@ -7,10 +7,8 @@
 namespace surfscout {
 namespace {
 
-/// The keys of both variants. Deviations from the papers that were measured
-/// to help `sbe` (docs/planners.md) are on by default there only, so that
-/// `online_insp` stays the 2017 method unless asked.
-void addCommonParams(ParamSpecs& specs, bool sbe) {
+/// The keys of both variants.
+void addCommonParams(ParamSpecs& specs) {
   specs.plugin("sampler", "sampler", "rrt", "Tree sampler of the goal search (IV.B)")
       .plugin("tour_solver", "tour_solver", "two_opt",
               "TSP solver: sector order (IV.A) and the order of the inspection views (IV.D 5)")
@@ -26,11 +24,11 @@ void addCommonParams(ParamSpecs& specs, bool sbe) {
       .integer("front_threshold", 100, 0, 1000000, "",
                "θ_front: replan the local path when more new frontier points (or cells, "
                "front_threshold_counts) appeared (Table I)")
-      .text("front_threshold_counts", "cells", {"cells", "points"},
-            "What θ_front counts: new frontier cells of the map (nearly every leg replans, "
-            "keeping the tour current) or new frontier points X_front, one per cube of "
-            "frontier_point_spacing_m (the paper's; measured worse, docs/planners.md)")
-      .boolean("plan_headings", sbe,
+      .text("front_threshold_counts", "points", {"points", "cells"},
+            "What θ_front counts: new frontier points X_front, one per cube of "
+            "frontier_point_spacing_m (the paper's), or new frontier cells of the map (nearly "
+            "every leg then replans: the tour churns)")
+      .boolean("plan_headings", false,
                "Between views, split legs every heading_spacing_m and turn the camera to the most "
                "visible unknown volume the yaw rate allows (false = the paper: keep the yaw the "
                "leg began with)")
@@ -123,9 +121,10 @@ void addSurfaceParams(ParamSpecs& specs) {
       .integer("min_cluster_size", 5, 1, 1000000, "", "Smaller surface clusters are dropped")
       .integer("samples_per_cluster", 10, 1, 10000, "", "Dual samples wanted per cluster")
       .integer("dual_max_attempts", 300, 1, 1000000, "", "Dual-sampling draws per cluster")
-      .real("min_view_distance_m", 0.0, 0.0, 100.0, "m",
-            "Dual samples (surface views) lie at least this far from their cluster (0 = from "
-            "the sensor's min range, the paper's cover region)")
+      .real("min_view_distance_m", 3.0, 0.0, 100.0, "m",
+            "Dual samples (surface views) lie at least this far from their cluster: a view "
+            "from afar sees more around it (0 = from the sensor's min range, the paper's cover "
+            "region)")
       .real("max_detour_ratio", 1.5, 1.0, 100.0, "",
             "Dual samples with |q_curr q| + |q q_goal| above this times |q_curr q_goal| are "
             "rejected")
@@ -140,7 +139,7 @@ using sbe_internal::fmt1;
 
 ParamSpecs explorerParamSpecs(bool with_sectors, bool with_surface) {
   ParamSpecs specs;
-  addCommonParams(specs, with_sectors && with_surface);
+  addCommonParams(specs);
   if (with_sectors) addSectorParams(specs);
   if (with_surface) addSurfaceParams(specs);
   return specs;

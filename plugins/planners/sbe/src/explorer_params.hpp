@@ -31,9 +31,9 @@ struct ExplorerOptions {
   bool drop_free_tentative_points = true;  // P_surf keeps no point the map knows is free
   int surface_goal_clusters = 20;
   int surface_goal_samples = 3;
-  int front_threshold = 100;                 // θ_front
-  bool front_threshold_counts_cells = true;  // else frontier points
-  bool plan_headings = true;
+  int front_threshold = 100;                  // θ_front
+  bool front_threshold_counts_cells = false;  // else frontier points
+  bool plan_headings = false;
   bool spin_at_goals = false;
   double heading_spacing_m = 1.5;
   double surface_region_distance_m = 1.0;
