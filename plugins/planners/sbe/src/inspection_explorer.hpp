@@ -18,7 +18,7 @@
 // whether to replan. The member functions are defined by topic: the lifecycle
 // and plan() in inspection_explorer.cpp, the goal search in explorer_goals.cpp,
 // the inspection targets in explorer_targets.cpp, the local path in
-// explorer_replan.cpp.
+// explorer_replan.cpp, the headings between its views in explorer_headings.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <map>
