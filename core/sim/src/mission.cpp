@@ -92,7 +92,8 @@ RunOutcome Mission::run() {
   const double curve_interval_s = run.getDouble("coverage_curve_interval_s");
   Schedule curve(curve_interval_s, curve_interval_s);
   flight_->capture();
-  if (run.getBool("initial_spin")) ownMotion("look_around", [&] { flight_->spin(); });
+  if (run.getBool("initial_spin"))
+    ownMotion(ModeAttribution::kLookAround, [&] { flight_->spin(); });
   while (true) {
     const double t_s = flight_->timeS();
     if (curve.due(t_s)) {
@@ -109,7 +110,7 @@ RunOutcome Mission::run() {
       termination_ = *stop;
       break;
     }
-    if (!poseFree(flight_->pose())) ownMotion("escape", [&] { flight_->escape(); });
+    if (!poseFree(flight_->pose())) ownMotion(ModeAttribution::kEscape, [&] { flight_->escape(); });
     const PlanResult plan = planOnce();
     auto stop = rules.onPlan(plan);
     bool moved = false;
@@ -127,7 +128,7 @@ RunOutcome Mission::run() {
     log_.info("plan {} gave no executable motion ({}): {}", plan_calls_, toString(plan.status),
               plan.message);
     // Look around: new measurements give the planner new options.
-    ownMotion("look_around", [&] { flight_->spin(); });
+    ownMotion(ModeAttribution::kLookAround, [&] { flight_->spin(); });
   }
   progress_.finish();
   addCoveragePoint();  // the final figures, also the curve's last point

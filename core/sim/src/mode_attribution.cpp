@@ -15,7 +15,7 @@ void ModeAttribution::book(const std::string& mode, const LegSnapshot& before,
   const double path_m = after.path_m - before.path_m;
   const bool translated = path_m > kMinTranslationM;
   std::string label = mode.empty() ? kUnlabelled : mode;
-  if (!translated && mode != "look_around" && mode != "escape") label = kYawTurn;
+  if (!translated && mode != kLookAround && mode != kEscape) label = kYawTurn;
   ModeTotals& totals = totals_[label];
   ++totals.legs;
   totals.path_m += path_m;

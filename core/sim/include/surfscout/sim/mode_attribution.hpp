@@ -42,6 +42,10 @@ class ModeAttribution {
   /// whatever the planner called it; an empty mode is "unlabelled".
   static constexpr const char* kYawTurn = "yaw_turn";
   static constexpr const char* kUnlabelled = "unlabelled";
+  /// The run loop's own motions (a planner may label a turn in place
+  /// kLookAround too: it is one).
+  static constexpr const char* kLookAround = "look_around";
+  static constexpr const char* kEscape = "escape";
 
   /// Books the leg from `before` to `after`, whose first segment headed
   /// towards first_target_W, to `mode`. A leg that took no time is ignored.
