@@ -246,6 +246,45 @@ if m["seed"] != 7 or m["planner"] != "pattern": sys.exit(f"FAIL: metrics.json is
 PY
     grep -q "^seed: 7" "$work/r/config.resolved.yaml" || fail "config.resolved.yaml is not the second run's"
     ;;
+  results_safety)
+    # Each way a result was lost: someone else's files, a name too long to
+    # finish with, two runs at once, a kill during a rerun, a planted link.
+    quick=("$bin" run "$src/configs/quick_rh_nbv.yaml" --no-progress --set run.max_time_s=30)
+    mkdir "$work/mine"
+    echo "my numbers" > "$work/mine/metrics.json"
+    echo "my diary" > "$work/mine/log.txt"
+    check "holds files and is not a surfscout results folder" "${quick[@]}" --out "$work/mine"
+    [ "$(cat "$work/mine/metrics.json")" = "my numbers" ] || fail "the user's metrics.json changed"
+    [ "$(ls -A "$work/mine" | wc -l)" -eq 2 ] || fail "files were added to the user's folder"
+    long=$(printf 'a%.0s' $(seq 250))
+    start=$(date +%s)
+    check "use a shorter name" "${quick[@]}" --out "$work/$long"
+    [ $(($(date +%s) - start)) -lt 20 ] || fail "a name too long was found only after the run"
+    [ ! -e "$work/$long" ] || fail "a folder was left for a name too long"
+
+    "${quick[@]}" --seed 1 --out "$work/r" > "$work/a.log" 2>&1 || { cat "$work/a.log"; fail "run a"; }
+    cp "$work/r/metrics.json" "$work/first.json"
+    # A second run while the first holds the folder fails at once.
+    "${quick[@]}" --seed 2 --set run.max_time_s=3000 --set run.stop_explored_fraction=1 --out "$work/r" > "$work/b.log" 2>&1 &
+    pid=$!
+    for _ in $(seq 200); do grep -q "plan 1\b\|explored" "$work/b.log" 2> /dev/null && break; sleep 0.05; done
+    check "another \`surfscout run\` is writing into this folder" "${quick[@]}" --seed 3 --out "$work/r"
+    # Killed mid-run, the rerun leaves the first result as it was.
+    kill -9 $pid
+    wait $pid 2> /dev/null
+    cmp "$work/r/metrics.json" "$work/first.json" || fail "a killed rerun changed the earlier result"
+    # Links planted in the folder are replaced, never written through.
+    echo "keep me" > "$work/target"
+    for name in .metrics.json.tmp metrics.json.tmp .log.txt.tmp log.txt; do
+      rm -f "$work/r/$name"
+      ln -s "$work/target" "$work/r/$name"
+    done
+    "${quick[@]}" --seed 4 --out "$work/r" > "$work/c.log" 2>&1 || { cat "$work/c.log"; fail "run c"; }
+    [ "$(cat "$work/target")" = "keep me" ] || fail "a result was written through a planted link"
+    [ ! -L "$work/r/metrics.json" ] && [ ! -L "$work/r/log.txt" ] || fail "a link is left as a result"
+    grep -q '"seed": 4' "$work/r/metrics.json" || fail "metrics.json is not the third run's"
+    [ -z "$(ls -A "$work" | grep staging)" ] || fail "staging folders left beside the result"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -85,22 +85,37 @@ set:
   run.max_time_s: 15
   run.save_octomap: false
 EOF
-"$bin" sweep "$work/tiny.yaml" --out "$work/out" --emit slurm || fail "--emit slurm exited non-zero"
-grep -q "^#SBATCH --array=0-3$" "$work/out/sweep.sbatch" || fail "expected a 4-task array"
-[ ! -e "$work/out/runs" ] || fail "--emit slurm must not run anything"
+# A folder name a shell or sbatch would misread if the scripts did not quote
+# it: a command substitution, both quotes, a sbatch filename pattern and a
+# newline. Nothing may run, and every file must land in that folder.
+out="$work/out \$(touch PWNED) \"q'%j
+x"
+"$bin" sweep "$work/tiny.yaml" --out "$out" --emit slurm || fail "--emit slurm exited non-zero"
+grep -q "^#SBATCH --array=0-3$" "$out/sweep.sbatch" || fail "expected a 4-task array"
+[ ! -e "$out/runs" ] || fail "--emit slurm must not run anything"
+for script in "$out/sweep.sbatch" "$out/aggregate.sbatch" "$out/submit.sh"; do
+  bash -n "$script" || fail "$script: not a valid shell script"
+  # Only comments, directives and the shell's own lines: no line of the folder's name.
+  if grep -v -e '^#' -e '^exec ' -e '^set -eu$' -e '^array=' -e '^summary=' -e '^printf ' \
+    "$script" | grep -q .; then
+    fail "$script: a line that is not the script's own"
+  fi
+done
 start=$(date +%s)
-"$work/out/submit.sh" || fail "submit.sh failed"
+(cd "$work" && "$out/submit.sh") || fail "submit.sh failed"
+[ ! -e "$work/PWNED" ] || fail "submit.sh ran a command from the folder's name"
 for _ in $(seq 600); do
   [ -z "$(squeue -h 2> /dev/null)" ] && break
   sleep 0.5
 done
 [ -z "$(squeue -h)" ] || { squeue; fail "jobs still queued after 300 s"; }
 echo "Slurm ran the sweep in $(($(date +%s) - start)) s"
-for log in "$work"/out/slurm/*.out; do echo "== $log"; cat "$log"; done
+for log in "$out"/slurm/*.out; do echo "== $log"; cat "$log"; done
+[ "$(find "$out/slurm" -name '*.out' -printf x | wc -c)" -eq 5 ] || fail "expected 5 Slurm logs in $out/slurm"
 
-[ "$(find "$work/out/runs" -name metrics.json | wc -l)" -eq 4 ] || fail "expected 4 finished runs"
-[ -z "$(find "$work/out/runs" -name '.*.partial' -o -name '*.failed')" ] || fail "unfinished runs left"
-summary=$(cat "$work/out/summary.md" 2> /dev/null) || fail "the aggregation job wrote no summary"
+[ "$(find "$out/runs" -name metrics.json -printf x | wc -c)" -eq 4 ] || fail "expected 4 finished runs"
+[ -z "$(find "$out/runs" -name '.*.partial' -o -name '*.failed')" ] || fail "unfinished runs left"
+summary=$(cat "$out/summary.md" 2> /dev/null) || fail "the aggregation job wrote no summary"
 [[ "$summary" == *"4 of 4 runs finished"* ]] || fail "summary: $summary"
-[ "$(wc -l < "$work/out/results.csv")" -eq 5 ] || fail "results.csv must have 4 rows"
+[ "$(wc -l < "$out/results.csv")" -eq 5 ] || fail "results.csv must have 4 rows"
 echo "PASS: slurm"

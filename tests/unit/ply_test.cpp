@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "surfscout/sdk/files.hpp"
 #include "surfscout/sdk/ply.hpp"
 
 namespace surfscout {
@@ -186,10 +187,26 @@ TEST_F(PlyTest, MeshWithTheWrongNumberOfColoursIsRejected) {
 TEST_F(PlyTest, UnwritableFolderIsReportedWithThePath) {
   try {
     writeSurfacePly(dir_ / "missing" / "surface.ply", samplePoints());
-    FAIL() << "expected PlyError";
-  } catch (const PlyError& e) {
-    EXPECT_THAT(e.what(), HasSubstr((dir_ / "missing" / "surface.ply.tmp").string()));
+    FAIL() << "expected FileWriteError";
+  } catch (const FileWriteError& e) {
+    EXPECT_THAT(e.what(), HasSubstr((dir_ / "missing" / "surface.ply").string()));
   }
+}
+
+// A link planted at the temporary name or at the file itself is replaced,
+// never written through: its target stays as it was.
+TEST_F(PlyTest, PlantedLinksAreNeverWrittenThrough) {
+  const auto target = write("target.txt", "keep me\n");
+  std::filesystem::create_symlink(target, dir_ / "surface.ply");
+  std::filesystem::create_symlink(target, dir_ / "surface.ply.tmp");
+  std::filesystem::create_symlink(target, dir_ / ".surface.ply.tmp");
+  writeSurfacePly(dir_ / "surface.ply", samplePoints());
+  EXPECT_FALSE(std::filesystem::is_symlink(dir_ / "surface.ply"));
+  EXPECT_EQ(readSurfacePly(dir_ / "surface.ply").size(), samplePoints().size());
+  std::ifstream in(target);
+  std::string text;
+  std::getline(in, text);
+  EXPECT_EQ(text, "keep me");
 }
 
 TEST_F(PlyTest, MalformedFilesAreRejectedNamingFileAndRule) {

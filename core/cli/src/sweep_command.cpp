@@ -30,12 +30,12 @@ int sweepFile(const SweepOptions& options) {
       fs::absolute(options.out_dir.empty() ? fs::path("results") / sweep.name : options.out_dir)
           .lexically_normal();
   try {
-    checkResultsFolder(out_dir);
+    checkResultsFolder(out_dir, isSweepFolder);
   } catch (const ResultsFolderError& e) {
     throw SweepError(std::string("--out: ") + e.what());
   }
   fs::create_directories(out_dir);
-  const FolderLock lock(out_dir);
+  const FolderLock lock = lockSweepFolder(out_dir);
   checkNoForeignRuns(sweep, out_dir);
   if (options.dry_run) {
     listRuns(sweep, out_dir);

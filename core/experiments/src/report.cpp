@@ -58,7 +58,8 @@ ReportResult writeReport(const fs::path& dir, std::size_t max_viewer_points,
   const fs::path html_tmp = dir / ".report.html.tmp";
   const fs::path html = dir / "report.html";
   try {
-    checkResultsFolder(dir);
+    // Whether `dir` is a run's or a sweep's the manifest has just checked.
+    checkResultsFolder(dir, [](const fs::path&) { return true; });
   } catch (const ResultsFolderError& e) {
     return {ReportStatus::kBadInput, e.what(), {}};
   }

@@ -51,7 +51,8 @@ pid_t spawn(const fs::path& exe, const std::vector<std::string>& args, const fs:
   for (auto& t : texts) argv.push_back(t.data());
   argv.push_back(nullptr);
   const std::string cwd_text = cwd.string();
-  const int out = ::open(console.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int out =
+      ::open(console.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (out < 0) throw std::system_error(errno, std::generic_category(), "open " + console.string());
   const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   const pid_t parent = ::getpid();
@@ -188,19 +189,15 @@ class Progress {
 
 }  // namespace
 
-FolderLock::FolderLock(const fs::path& out_dir) {
-  const fs::path file = out_dir / ".sweep.lock";
-  fd_ = ::open(file.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "open " + file.string());
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd_);
-    throw SweepError(out_dir.string() +
-                     ": another `surfscout sweep` is working on this folder; wait for it or "
-                     "pass another --out");
-  }
+bool isSweepFolder(const fs::path& out_dir) {
+  return fs::exists(sweepPlanFile(out_dir)) || fs::is_directory(out_dir / "runs");
 }
 
-FolderLock::~FolderLock() { ::close(fd_); }
+FolderLock lockSweepFolder(const fs::path& out_dir) {
+  return FolderLock(out_dir,
+                    "another `surfscout sweep` is working on this folder; wait for it or pass "
+                    "another --out");
+}
 
 void checkNoForeignRuns(const Sweep& sweep, const fs::path& out_dir) {
   std::vector<std::string> foreign;

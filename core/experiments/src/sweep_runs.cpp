@@ -96,6 +96,7 @@ fs::path prepareRun(const fs::path& out_dir, const SweepRun& run,
   fs::remove_all(failedRunDir(out_dir, run));
   fs::remove_all(finalRunDir(out_dir, run));
   fs::create_directories(partial);
+  markRunFolder(partial);  // the child `surfscout run` writes into it beside run.json
   json record = runIdentity(run);
   record["command"] = command;
   writeFileAtomically(partial / kRunFileName, record.dump(2) + "\n");

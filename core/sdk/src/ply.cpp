@@ -17,6 +17,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "surfscout/sdk/files.hpp"
+
 namespace surfscout {
 namespace {
 
@@ -36,30 +38,6 @@ void appendLittleEndian(std::string& out, T value) {
 
 void appendFloat(std::string& out, double value) {
   appendLittleEndian(out, static_cast<float>(value));
-}
-
-/// Writes `bytes` to "<file>.tmp", then renames it over `file`.
-void writeAtomically(const std::filesystem::path& file, const std::string& bytes) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw PlyError(tmp.string() + ": cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw PlyError(tmp.string() + ": write failed (disk full?)");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(tmp, file, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw PlyError(file.string() + ": cannot rename " + tmp.string() +
-                   " onto it: " + error.message());
-  }
 }
 
 // ---------------------------------------------------------------- reading
@@ -310,7 +288,7 @@ void writeSurfacePly(const std::filesystem::path& file, const std::vector<Surfac
     for (int a = 0; a < 3; ++a) appendFloat(bytes, point.normal_W[a]);
     appendFloat(bytes, point.confidence);
   }
-  writeAtomically(file, bytes);
+  writeFileAtomically(file, bytes);
 }
 
 std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
@@ -406,7 +384,7 @@ void writeMeshPly(const std::filesystem::path& file, const TriangleMesh& mesh,
     appendLittleEndian(bytes, std::uint8_t{3});
     for (int k = 0; k < 3; ++k) appendLittleEndian(bytes, std::int32_t{triangle[k]});
   }
-  writeAtomically(file, bytes);
+  writeFileAtomically(file, bytes);
 }
 
 }  // namespace surfscout

@@ -27,10 +27,12 @@ using Clock = std::chrono::steady_clock;
 /// FlightEnvironment this class implements, the referee measures.
 class Mission final : private FlightEnvironment {
  public:
-  Mission(const LoadedConfig& config, const PluginHost& host, const RunOptions& options)
+  Mission(const LoadedConfig& config, const PluginHost& host, const RunOptions& options,
+          ResultsFolder& folder)
       : config_(config),
         registry_(host.registry()),
         options_(options),
+        folder_(folder),
         plugins_(config.root, host.registry()),
         progress_(options.progress_bar, log_) {}
 
@@ -63,6 +65,7 @@ class Mission final : private FlightEnvironment {
   const LoadedConfig& config_;
   const Registry& registry_;
   const RunOptions& options_;
+  ResultsFolder& folder_;
   MissionLog log_;
   MissionPlugins plugins_;
   ProgressReporter progress_;
@@ -333,9 +336,9 @@ void Mission::writeResults() {
   results.surface = &reconstruction_;
   results.scene_mesh_W = &scene_.mesh_W;
   if (run.getBool("analyze_at_end")) results.low_confidence = lowConfidenceAtEnd();
-  log_.info("results written to {}", fs::absolute(options_.out_dir).string());
+  log_.info("results written to {}", folder_.dir().string());
   results.log_text = log_.text();
-  writeRunResults(options_.out_dir, results);
+  folder_.write(results);
 }
 
 }  // namespace
@@ -348,9 +351,9 @@ void checkRunInputs(const LoadedConfig& config, const PluginHost& host) {
 
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options) {
-  checkResultsFolder(options.out_dir);
+  ResultsFolder folder(options.out_dir);
   constructPlugins(config, host.registry());
-  Mission mission(config, host, options);
+  Mission mission(config, host, options, folder);
   return mission.run();
 }
 

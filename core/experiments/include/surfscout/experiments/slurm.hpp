@@ -16,7 +16,9 @@ namespace surfscout {
 /// the aggregation; prints what it wrote.
 void emitSlurm(const Sweep& sweep, const std::filesystem::path& out_dir, std::optional<int> jobs);
 
-/// For scripts: single quotes, each embedded quote closed, escaped, reopened.
+/// For bash scripts: single quotes, each embedded quote closed, escaped and
+/// reopened; a text with control characters (a newline) as $'...' with \xHH
+/// escapes, so that no value ever spans two lines of a script.
 std::string shellQuote(const std::string& text);
 
 }  // namespace surfscout

@@ -3,29 +3,23 @@
 // up to `jobs` at a time, moved into its final or failed folder when it ends
 // (docs/experiments.md). Resumable: finished runs are never redone.
 //
-// Thread safety: one sweep per output folder at a time (FolderLock).
+// Thread safety: one sweep per output folder at a time (lockSweepFolder).
 
 #include <cstddef>
 #include <filesystem>
 
 #include "surfscout/experiments/sweep.hpp"
 #include "surfscout/host/error_report.hpp"
+#include "surfscout/sim/results_folder.hpp"
 
 namespace surfscout {
 
-/// Holds an exclusive lock on OUT/.sweep.lock for its lifetime; the kernel
-/// drops it when the process dies, however it dies. Throws SweepError when
-/// another sweep holds it.
-class FolderLock {
- public:
-  explicit FolderLock(const std::filesystem::path& out_dir);
-  ~FolderLock();
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
+/// Whether `out_dir`, a folder, is a sweep's: it holds the plan or runs/.
+bool isSweepFolder(const std::filesystem::path& out_dir);
 
- private:
-  int fd_ = -1;
-};
+/// The lock one sweep holds on its output folder (results_folder.hpp's
+/// FolderLock); throws ResultsFolderError when another sweep holds it.
+FolderLock lockSweepFolder(const std::filesystem::path& out_dir);
 
 /// Refuses an output folder that holds finished runs of another definition:
 /// mixing them into one summary would be wrong, deleting them unasked worse.

@@ -30,13 +30,11 @@ struct RunOutcome {
   std::size_t collisions = 0;
 };
 
-/// Checks options.out_dir first (ResultsFolderError). Throws
-/// SceneError/RobotError/RegistryError for bad inputs found while building.
-/// Results already written are never left half-written or mixed: the folder
-/// is created or touched only once the run has ended, its old metrics.json (the mark of
-/// a complete result) goes first and the new one is written last, and a
-/// result file this run does not write (octomap.bt, low_confidence.ply) is
-/// removed.
+/// Claims options.out_dir first (ResultsFolder: checked, created, locked;
+/// ResultsFolderError). Throws SceneError/RobotError/RegistryError for bad
+/// inputs found while building. The results are written when the run has
+/// ended and replace an earlier result whole, never leaving it lost or mixed
+/// (results_folder.hpp).
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options);
 
