@@ -60,8 +60,8 @@ std::string readFileLimited(const fs::path& file, std::size_t max_bytes, const s
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   if (S_ISREG(info.st_mode) && static_cast<std::size_t>(info.st_size) > max_bytes) {
     ::close(fd);
-    throw refuse("has " + megabytes(static_cast<std::size_t>(info.st_size)) +
-                 "; the limit is " + megabytes(max_bytes));
+    throw refuse("has " + megabytes(static_cast<std::size_t>(info.st_size)) + "; the limit is " +
+                 megabytes(max_bytes));
   }
   std::string text;
   char buffer[1 << 16];
