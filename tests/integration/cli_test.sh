@@ -285,6 +285,36 @@ PY
     grep -q '"seed": 4' "$work/r/metrics.json" || fail "metrics.json is not the third run's"
     [ -z "$(ls -A "$work" | grep staging)" ] || fail "staging folders left beside the result"
     ;;
+  bounded_inputs)
+    # Inputs that cannot be sized are read up to a limit; sizes an input
+    # drives are estimated against the memory budget before they are allocated.
+    for cmd in "validate" "run" "sweep" "tour"; do
+      check "/dev/zero: goes on past the limit" timeout 60 "$bin" $cmd /dev/zero
+    done
+    check "/dev/zero: goes on past the limit" timeout 60 "$bin" eval --mesh builtin:quick --points /dev/zero
+    check "memory budget: the ground truth would need about .*(map.resolution_m)" \
+      "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set map.resolution_m=0.01
+    check "memory budget: the ground truth would need" \
+      "$bin" run "$src/configs/quick_rh_nbv.yaml" --set map.resolution_m=0.01 --out "$work/r"
+    [ ! -e "$work/r" ] || fail "a refused run left its folder"
+    printf 'ply\nformat ascii 1.0\nelement vertex 200000000\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$work/claims.ply"
+    check "claims.ply: the header declares 200000000 vertex rows" \
+      "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set scene.mesh="$work/claims.ply" \
+      --set 'scene.box_min_m=[-1,-1,0]' --set 'scene.box_max_m=[2,2,2]' --set 'scene.start=[-0.5,-0.5,1,0]'
+    "$bin" run "$src/configs/quick_rh_nbv.yaml" --set run.max_time_s=1 --out "$work/q" --no-progress \
+      > /dev/null 2>&1 || fail "short run for eval"
+    check "--box .* would need about .* more than the memory budget" \
+      "$bin" eval --mesh builtin:quick --points "$work/q/surface.ply" --box -300 -300 0 300 300 150
+    printf 'name: many\nconfig: %s/configs/{scene}_{planner}.yaml\nscenes: [quick]\nplanners: [rh_nbv, pattern]\nseeds: {from: 1, to: 100000}\n' \
+      "$src" > "$work/many.yaml"
+    check "the sweep's plan would need about .*(200000 runs" \
+      env SURFSCOUT_MEMORY_BUDGET_MB=64 "$bin" sweep "$work/many.yaml" --dry-run --out "$work/s"
+    printf 'TYPE: TSP\nDIMENSION: 20000\nEDGE_WEIGHT_TYPE: EUC_2D\n' > "$work/big.tsp"
+    check "big.tsp:2: DIMENSION 20000 would need about 8.94 GiB" \
+      env SURFSCOUT_MEMORY_BUDGET_MB=1000 "$bin" tour "$work/big.tsp"
+    check "SURFSCOUT_MEMORY_BUDGET_MB = 'lots': expected a positive whole number" \
+      env SURFSCOUT_MEMORY_BUDGET_MB=lots "$bin" validate "$src/configs/quick_rh_nbv.yaml"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -129,7 +129,7 @@ metrics.json|m = json.loads(text); m["scene"]["box_max_m"] = [1, 2]; text = json
 metrics.json|m = json.loads(text); m["coverage_curve"].append({"t_s": 1.0}); text = json.dumps(m)|]: t_s = 1 must not precede the previous
 trajectory.csv|text = text.replace("\n", "\n1,2,x,4,5\n", 1)|trajectory.csv:2: must hold 5 comma-separated finite numbers
 planner_overlays.json|m = json.loads(text); m["boxes_W"]["sectors"] = [[0, 4, 5]]; text = json.dumps(m)|boxes_W.sectors must be a list of boxes, each 6 finite numbers
-surface.ply|data = data[:len(data) - 9]|surface.ply: data ends early
+surface.ply|data = data[:len(data) - 9]|(truncated, or a wrong count)
 surface.ply|remove|missing surface.ply
 scene_mesh.ply|data = data[:-4] + (10**9).to_bytes(4, "little")|scene_mesh.ply: a face refers to a vertex outside
 CASES

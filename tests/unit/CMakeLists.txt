@@ -6,6 +6,7 @@ set(test_plugins test_good test_abi_mismatch test_missing_register test_throwing
 
 foreach(entry
     "ply_test surfscout_sdk"
+    "files_test surfscout_sdk"
     "tour_test surfscout_sdk"
     "plugin_host_test surfscout_host"
     "config_test surfscout_host"

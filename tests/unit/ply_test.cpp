@@ -209,6 +209,41 @@ TEST_F(PlyTest, PlantedLinksAreNeverWrittenThrough) {
   EXPECT_EQ(text, "keep me");
 }
 
+// A header's counts are held against the data before anything is allocated
+// for them: a few hundred bytes may claim 2e8 vertices or 1e12 faces.
+TEST_F(PlyTest, CountsTheDataCannotHoldAreRefusedBeforeReading) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 200000000\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
+  EXPECT_THAT(readError(head + "0 0 0\n"),
+              HasSubstr("declares 200000000 vertex rows, which need at least 1200000000 bytes"));
+  const auto mesh = write("mesh.ply",
+                          "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+                          "property float x\nproperty float y\nproperty float z\n"
+                          "element face 1000000000000\nproperty list uchar int vertex_indices\n"
+                          "end_header\n" +
+                              std::string(36, '\0'));
+  try {
+    checkPlyCounts(mesh);
+    FAIL() << "1e12 faces in 36 bytes passed";
+  } catch (const PlyError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("declares 1000000000000 face rows"));
+  }
+  EXPECT_NO_THROW(checkPlyCounts(write("ok.ply",
+                                       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float "
+                                       "x\nproperty float y\nproperty float z\nend_header\n"
+                                       "0 0 0\n1 0 0\n0 1 0\n")));
+}
+
+TEST_F(PlyTest, ADeviceIsReadOnlyUpToALimit) {
+  try {
+    readSurfacePly("/dev/zero");
+    FAIL() << "no error";
+  } catch (const PlyError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/dev/zero: goes on past the limit of 256 MiB"));
+  }
+}
+
 TEST_F(PlyTest, MalformedFilesAreRejectedNamingFileAndRule) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
@@ -225,13 +260,17 @@ TEST_F(PlyTest, MalformedFilesAreRejectedNamingFileAndRule) {
               HasSubstr("needs scalar properties x, y and z"));
   EXPECT_THAT(readError("ply\nformat ascii 1.0\nelement face 0\nend_header\n"),
               HasSubstr("no 'vertex' element"));
-  EXPECT_THAT(readError(header + "1 2 3\n4 5\n"), HasSubstr("data ends early, at vertex 1 of 2"));
+  // Long enough for the count check, short of values: 12 bytes, 5 numbers.
+  EXPECT_THAT(readError(header + "1 2 3\n4 5   \n"),
+              HasSubstr("data ends early, at vertex 1 of 2"));
+  EXPECT_THAT(readError(header + "1 2 3\n4 5\n"),
+              HasSubstr("declares 2 vertex rows, which need at least 12 bytes"));
   EXPECT_THAT(readError(header + "1 2 3\n4 five 6\n"),
               HasSubstr("'five' is not a number, at vertex 1 of 2"));
   EXPECT_THAT(readError("ply\nformat binary_little_endian 1.0\nelement vertex 1\n"
                         "property float x\nproperty float y\nproperty float z\nend_header\n" +
                         std::string(8, '\0')),
-              HasSubstr("data ends early, at vertex 0 of 1"));
+              HasSubstr("the file has 8 after its header (truncated, or a wrong count)"));
   EXPECT_THAT(readError("ply\nformat ascii 1.0\nelement vertex many\nend_header\n"),
               HasSubstr("expected 'element <name> <count>'"));
   EXPECT_THAT(readError(header + "1 2 3\n4 5 6\n7 8 9\n"),
@@ -243,13 +282,13 @@ TEST_F(PlyTest, MalformedFilesAreRejectedNamingFileAndRule) {
   // A count no file of this size could hold fails on the data, not on memory.
   EXPECT_THAT(readError("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\n"
                         "property float x\nproperty float y\nproperty float z\nend_header\n"),
-              HasSubstr("data ends early, at vertex 0 of 4000000000000"));
+              HasSubstr("declares 4000000000000 vertex rows"));
 
   try {
     readSurfacePly(dir_ / "absent.ply");
     FAIL() << "expected PlyError";
   } catch (const PlyError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("absent.ply: cannot open for reading"));
+    EXPECT_THAT(e.what(), HasSubstr("absent.ply: file does not exist"));
   }
 }
 

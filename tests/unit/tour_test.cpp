@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "surfscout/sdk/memory_budget.hpp"
 #include "surfscout/sdk/random.hpp"
 #include "surfscout/sdk/tour.hpp"
 #include "surfscout/sdk/tsplib.hpp"
@@ -336,7 +337,7 @@ TEST_F(TsplibReader, MalformedFilesNameTheLineAndTheRule) {
       "NODE_COORD_SECTION\n1 0 0\n2 1 1\nGTSP_SET_SECTION\n";
   EXPECT_THAT(error(gtsp + "1 1 -1\n1 2 -1\n"), HasSubstr(":10: set 1 given twice"));
   EXPECT_THAT(error(gtsp + "1 1 -1\n2 1 -1\n"),
-              HasSubstr(":8: node 0 is in cluster 0 and in cluster 1"));
+              HasSubstr(":8: node 1 is in set 1 and in set 2 (sets must be disjoint)"));
   EXPECT_THAT(error(gtsp + "1 1 -1\n2 3 -1\n"), HasSubstr(":10: '3' in GTSP_SET_SECTION"));
   EXPECT_THAT(error(gtsp + "1 1 -1\n2 2\n"), HasSubstr("ends before a node id or the -1"));
   EXPECT_THAT(error("TYPE: GTSP\nDIMENSION: 2\nEDGE_WEIGHT_TYPE: EUC_2D\n"
@@ -344,12 +345,51 @@ TEST_F(TsplibReader, MalformedFilesNameTheLineAndTheRule) {
               HasSubstr("TYPE GTSP without GTSP_SETS"));
 }
 
+// Headers as GTSP-LIB instances are distributed (GLNS.jl's say TYPE: TSP or
+// AGTSP with GTSP_SETS; spaces around ':' vary; a trailing EOF or none).
+TEST_F(TsplibReader, ReadsThePublishedVariantsOfTheFormat) {
+  const std::string body =
+      "DIMENSION: 4\nGTSP_SETS: 2\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: "
+      "FULL_MATRIX\nEDGE_WEIGHT_SECTION\n0 1 5 6\n1 0 4 5\n5 4 0 1\n6 5 1 0\n"
+      "GTSP_SET_SECTION:\n1 1 2 -1\n2 3 4 -1\n";
+  for (const std::string type : {"TYPE: TSP", "TYPE : GTSP", "TYPE:AGTSP", "TYPE: TSP (GTSP)"}) {
+    for (const std::string end : {"EOF\n", ""}) {
+      const auto path = write("variant.gtsp", "NAME: 4x\n" + type + "\nCOMMENT: x\n" + body + end);
+      const TsplibInstance instance = readTsplib(path);
+      EXPECT_EQ(instance.problem.clusters.size(), 2u) << type;
+      EXPECT_EQ(instance.matrix[0][3], 6.0) << type;
+    }
+  }
+  EXPECT_THAT(
+      error("NAME: a\nTYPE: AGTSP\nDIMENSION: 2\nGTSP_SETS: 2\nEDGE_WEIGHT_TYPE: "
+            "EXPLICIT\nEDGE_WEIGHT_FORMAT: FULL_MATRIX\nEDGE_WEIGHT_SECTION\n0 1\n2 0\n"
+            "GTSP_SET_SECTION\n1 1 -1\n2 2 -1\n"),
+      HasSubstr("from node 1 to 2 is 1 and back 2: asymmetric instances are not supported"));
+}
+
+TEST_F(TsplibReader, AnInstanceOverTheMemoryBudgetIsRefusedAtItsDimension) {
+  ::setenv(kMemoryBudgetVariable, "1", 1);  // 1 MiB: 3 x 300^2 doubles are 2 MiB
+  const std::string message = error("TYPE: TSP\nDIMENSION: 300\n");
+  ::unsetenv(kMemoryBudgetVariable);
+  EXPECT_THAT(message, HasSubstr("bad.tsp:2: DIMENSION 300 would need about 2.06 MiB"));
+  EXPECT_THAT(message, HasSubstr("more than the memory budget of 1 MiB"));
+}
+
+TEST_F(TsplibReader, ADeviceIsReadOnlyUpToALimit) {
+  try {
+    readTsplib("/dev/zero");
+    ADD_FAILURE() << "no error";
+  } catch (const TsplibError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/dev/zero: goes on past the limit of 256 MiB"));
+  }
+}
+
 TEST_F(TsplibReader, UnreadableFileIsAnError) {
   try {
     readTsplib("/nonexistent/file.tsp");
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/file.tsp: cannot open"));
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/file.tsp: file does not exist"));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "surfscout/cli/eval_command.hpp"
 #include "surfscout/sdk/format.hpp"
+#include "surfscout/sdk/memory_budget.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -245,6 +246,14 @@ int runEvalCommand(const EvalOptions& options, std::ostream& out, std::ostream& 
                        formatNumber(expected_points) + " ground-truth points (limit " +
                        formatNumber(kMaxGroundTruthPoints) + "); use a larger spacing");
     }
+    requireWithinMemoryBudget(
+        groundTruthBytes(box, kFreeSpaceResolution_m, area_m2, options.spacing_m),
+        "--box " + formatBox(box),
+        formatNumber(freeSpaceGridCells(box, kFreeSpaceResolution_m).prod()) + " voxels of " +
+            formatNumber(kFreeSpaceResolution_m) + " m in the box and " +
+            formatNumber(expected_points) + " samples at --spacing " +
+            formatNumber(options.spacing_m),
+        "pass a smaller --box or a larger --spacing, or set a larger budget");
     const Vec3 seed = floodSeed(options, scene, box, builtin);
     FreeSpaceGroundTruth free_space;
     try {

@@ -4,26 +4,15 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "surfscout/cli/cli_support.hpp"
 #include "surfscout/host/config.hpp"
 #include "surfscout/host/plugin_host.hpp"
+#include "surfscout/sdk/files.hpp"
 #include "surfscout/sim/mission.hpp"
 
 namespace surfscout {
-namespace {
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
 
 CLI::App* addRunSubcommand(CLI::App& app, RunCommandOptions& options) {
   auto* run = app.add_subcommand("run", "Run one exploration and write its results folder");
@@ -42,7 +31,7 @@ int runRunCommand(const RunCommandOptions& options) {
   RunOptions run;
   run.out_dir = options.out_dir;
   run.progress_bar = !options.no_progress && ::isatty(::fileno(stderr));
-  run.config_text = readFile(options.config);
+  run.config_text = readFileLimited(options.config, kMaxTextInputBytes, "config file");
   const auto outcome = runExperiment(config, host, run);
   std::cout << "results: " << std::filesystem::absolute(options.out_dir).string() << "\n";
   return outcome.collisions == 0 ? 0 : kExitCollisions;

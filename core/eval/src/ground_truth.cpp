@@ -259,6 +259,18 @@ Vec3 freeSpaceGridCells(const Aabb& box_W, double resolution_m) {
       .matrix();
 }
 
+double groundTruthBytes(const Aabb& box_W, double resolution_m, double area_m2, double spacing_m) {
+  // Per voxel of the box: the state, near and free grids, the flood fill's
+  // queues, and the map's octree of the same cells, which a run holds beside
+  // them (measured: a run's peak RSS grows by 37-60 bytes per voxel at
+  // 0.03-0.05 m on the quick scene). Per surface point: a float position and
+  // weight, the observable flag and the coverage state.
+  constexpr double kBytesPerVoxel = 64;
+  constexpr double kBytesPerSample = 32;
+  const double voxels = freeSpaceGridCells(box_W, resolution_m).prod();
+  return kBytesPerVoxel * voxels + kBytesPerSample * area_m2 / (spacing_m * spacing_m);
+}
+
 bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box) {
   const Vec3 center = box.center();
   return overlapsCenteredBox(a - center, b - center, c - center, 0.5 * box.size());

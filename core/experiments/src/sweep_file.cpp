@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "surfscout/host/yaml_document.hpp"
+#include "surfscout/sdk/format.hpp"
+#include "surfscout/sdk/memory_budget.hpp"
 #include "surfscout/sim/mission.hpp"
 #include "sweep_internal.hpp"
 
@@ -451,6 +453,34 @@ class SweepParser {
     return out;
   }
 
+  /// A plan is held whole (and written as sweep.json): its runs times their
+  /// overrides are sized before a run is made.
+  static void requirePlanWithinBudget(const Sweep& sweep, const std::vector<SweepVariant>& variants,
+                                      const std::vector<Override>& common) {
+    constexpr double kBytesPerRun = 1024;  // the run, its paths and its line in sweep.json
+    constexpr double kBytesPerOverride = 256;
+    const auto overrideBytes = [&](const std::vector<Override>& sets) {
+      double bytes = 0;
+      for (const Override& o : sets) bytes += kBytesPerOverride + o.path.size() + o.value.size();
+      return bytes;
+    };
+    double per_seed = 0;
+    for (const auto& variant : variants) {
+      per_seed += kBytesPerRun + overrideBytes(common) + overrideBytes(variant.sets);
+    }
+    const double runs = static_cast<double>(sweep.scenes.size() * sweep.planners.size() *
+                                            variants.size() * sweep.seeds.size());
+    const double bytes = per_seed * static_cast<double>(sweep.scenes.size() *
+                                                        sweep.planners.size() * sweep.seeds.size());
+    requireWithinMemoryBudget(
+        bytes, "the sweep's plan",
+        formatNumber(runs) + " runs: " + std::to_string(sweep.scenes.size()) + " scenes x " +
+            std::to_string(sweep.planners.size()) + " planners x " +
+            std::to_string(variants.size()) + " variants x " + std::to_string(sweep.seeds.size()) +
+            " seeds, each with its `set` and its variant's overrides",
+        "split the sweep (fewer seeds, planners or variants per file) or set a larger budget");
+  }
+
   static std::string substitute(std::string text, const std::string& field,
                                 const std::string& value) {
     for (std::size_t at = text.find(field); at != std::string::npos;
@@ -465,6 +495,7 @@ class SweepParser {
                      const std::vector<Override>& common) {
     const std::vector<SweepVariant> none{SweepVariant{}};
     const auto& variants = sweep.variants.empty() ? none : sweep.variants;
+    requirePlanWithinBudget(sweep, variants, common);
     for (const auto& scene : sweep.scenes) {
       for (const auto& planner : sweep.planners) {
         for (const auto& variant : variants) {

@@ -1,10 +1,10 @@
 #include "surfscout/host/yaml_document.hpp"
 
 #include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "surfscout/host/config.hpp"
+#include "surfscout/sdk/files.hpp"
 
 namespace surfscout {
 
@@ -14,14 +14,11 @@ std::string readYamlFile(const std::filesystem::path& file, const std::string& k
     throw ConfigError(
         {Diagnostic{file.string(), 0, 0, "", "", "is a folder, not a " + kind + " file"}});
   }
-  std::ifstream in(file);
-  if (!in) {
+  if (!std::ifstream(file)) {
     throw ConfigError(
         {Diagnostic{file.string(), 0, 0, "", "", "cannot open the " + kind + " file"}});
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return readFileLimited(file, kMaxTextInputBytes, kind + " file");
 }
 
 YAML::Node parseYamlDocument(const std::string& text, const std::string& source) {

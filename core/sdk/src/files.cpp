@@ -41,7 +41,9 @@ std::string megabytes(std::size_t bytes) {
 
 }  // namespace
 
-std::string readFileLimited(const fs::path& file, std::size_t max_bytes, const std::string& what) {
+std::string readFileLimited(const fs::path& file, std::size_t max_bytes, const std::string& what,
+                            std::size_t max_stream_bytes) {
+  if (max_stream_bytes == 0) max_stream_bytes = max_bytes;
   const auto refuse = [&](const std::string& rule) {
     return FileReadError(file.string() + ": " + rule + " (read as a " + what + ")");
   };
@@ -63,7 +65,9 @@ std::string readFileLimited(const fs::path& file, std::size_t max_bytes, const s
     throw refuse("has " + megabytes(static_cast<std::size_t>(info.st_size)) + "; the limit is " +
                  megabytes(max_bytes));
   }
+  const std::size_t limit = S_ISREG(info.st_mode) ? max_bytes : max_stream_bytes;
   std::string text;
+  if (S_ISREG(info.st_mode)) text.reserve(static_cast<std::size_t>(info.st_size));
   char buffer[1 << 16];
   while (true) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
@@ -74,10 +78,10 @@ std::string readFileLimited(const fs::path& file, std::size_t max_bytes, const s
       throw refuse("cannot be read: " + reason(error));
     }
     if (n == 0) break;
-    if (text.size() + static_cast<std::size_t>(n) > max_bytes) {
+    if (text.size() + static_cast<std::size_t>(n) > limit) {
       ::close(fd);
-      throw refuse("goes on past the limit of " + megabytes(max_bytes) +
-                   " (not a regular file: a device or a pipe?)");
+      throw refuse("goes on past the limit of " + megabytes(limit) +
+                   (S_ISREG(info.st_mode) ? " (it grew while read)" : " (a device or a pipe)"));
     }
     text.append(buffer, static_cast<std::size_t>(n));
   }

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "surfscout/sdk/files.hpp"
+#include "surfscout/sdk/memory_budget.hpp"
 
 namespace surfscout {
 namespace {
@@ -258,6 +259,35 @@ Header readHeader(const std::filesystem::path& file, std::istream& in) {
   return header;
 }
 
+/// The fewest bytes a row of `element` can take: binary, the scalar sizes
+/// and each list's count; ASCII, a character and a separator per value.
+std::size_t minRowBytes(const Element& element, Format format) {
+  std::size_t bytes = 0;
+  for (const Property& p : element.properties) {
+    bytes += format == Format::kAscii ? 2 : sizeOf(p.list_count_type.value_or(p.type));
+  }
+  return std::max<std::size_t>(bytes, 1);
+}
+
+/// Refuses a header whose counts need more data than the file holds, before
+/// anything is allocated for them (a 400-byte file may claim 10^12 faces).
+void requireCountsFit(const std::filesystem::path& file, const Header& header,
+                      std::size_t data_bytes) {
+  double needed = 0;
+  for (const Element& element : header.elements) {
+    needed += static_cast<double>(element.count) *
+              static_cast<double>(minRowBytes(element, header.format));
+    if (needed > static_cast<double>(data_bytes)) {
+      throw PlyError(file.string() + ": the header declares " + std::to_string(element.count) +
+                     " " + element.name + " rows, which need at least " +
+                     std::to_string(static_cast<std::uint64_t>(needed)) +
+                     " bytes of data with the elements before them; the file has " +
+                     std::to_string(data_bytes) +
+                     " after its header (truncated, or a wrong count)");
+    }
+  }
+}
+
 /// Index of property `name` among the scalar properties of `element`, or -1.
 int indexOf(const Element& element, const char* name) {
   for (std::size_t i = 0; i < element.properties.size(); ++i) {
@@ -292,12 +322,21 @@ void writeSurfacePly(const std::filesystem::path& file, const std::vector<Surfac
 }
 
 std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw PlyError(file.string() + ": cannot open for reading");
+  // A regular file is sized before it is read; a pipe or a device is read up
+  // to a limit. Its points may take up to twice the file's bytes again.
+  std::string bytes;
+  try {
+    bytes = readFileLimited(file, static_cast<std::size_t>(memoryBudget().bytes / 3), "PLY file",
+                            kMaxStreamBytes);
+  } catch (const FileReadError& e) {
+    throw PlyError(e.what());
+  }
+  std::istringstream in(bytes);
   const Header header = readHeader(file, in);
-  DataReader reader(
-      file, header.format,
-      std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+  const auto data_start = static_cast<std::size_t>(in.tellg());
+  requireCountsFit(file, header, bytes.size() - data_start);
+  DataReader reader(file, header.format, bytes.substr(data_start));
+  bytes = std::string();
 
   constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
   for (const Element& element : header.elements) {
@@ -311,7 +350,10 @@ std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
     const bool has_normals = slot[3] >= 0 && slot[4] >= 0 && slot[5] >= 0;
 
     std::vector<SurfacePoint> points;
-    if (is_vertex) points.reserve(std::min(element.count, reader.remainingBytes()));
+    if (is_vertex) {
+      points.reserve(
+          std::min(element.count, reader.remainingBytes() / minRowBytes(element, header.format)));
+    }
     std::array<double, 7> values{};
     for (std::size_t row = 0; row < element.count; ++row) {
       values.fill(kNan);
@@ -352,6 +394,23 @@ std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
     }
   }
   throw PlyError(file.string() + ": the file has no 'vertex' element");
+}
+
+void checkPlyCounts(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw PlyError(file.string() + ": cannot open for reading");
+  // The header is read from its first bytes only: a header longer than this
+  // is not a PLY file anyone wrote.
+  constexpr std::size_t kMaxHeaderBytes = std::size_t{1} << 20;
+  std::string head(kMaxHeaderBytes, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::istringstream header_in(head);
+  const Header header = readHeader(file, header_in);
+  std::error_code error;
+  const auto size = std::filesystem::file_size(file, error);
+  if (error) throw PlyError(file.string() + ": cannot be sized: " + error.message());
+  requireCountsFit(file, header, size - static_cast<std::size_t>(header_in.tellg()));
 }
 
 void writeMeshPly(const std::filesystem::path& file, const TriangleMesh& mesh,

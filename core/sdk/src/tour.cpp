@@ -36,38 +36,38 @@ double tourCost(const TourProblem& problem, const std::vector<int>& order) {
   return total;
 }
 
-std::optional<std::string> checkProblem(const TourProblem& problem) {
+std::optional<std::string> checkProblem(const TourProblem& problem, int first_id,
+                                        const std::string& cluster_word) {
   const int n = problem.num_nodes;
   if (n < 0) return "num_nodes = " + std::to_string(n) + " is negative";
   if (n > 0 && !problem.cost) return "no cost function";
   const auto inRange = [n](int v) { return v >= 0 && v < n; };
+  const auto id = [first_id](auto v) {
+    return std::to_string(static_cast<long long>(v) + first_id);
+  };
+  const std::string ids = " in [" + id(0) + ", " + id(n - 1) + "]";
   if (problem.start && !inRange(*problem.start)) {
-    return "start = " + std::to_string(*problem.start) + " is not a node id in [0, " +
-           std::to_string(n) + ")";
+    return "start = " + id(*problem.start) + " is not a node id" + ids;
   }
   if (problem.end && !inRange(*problem.end)) {
-    return "end = " + std::to_string(*problem.end) + " is not a node id in [0, " +
-           std::to_string(n) + ")";
+    return "end = " + id(*problem.end) + " is not a node id" + ids;
   }
   std::vector<int> owner(n, -1);
   for (std::size_t c = 0; c < problem.clusters.size(); ++c) {
-    const std::string name = "cluster " + std::to_string(c);
+    const std::string name = cluster_word + " " + id(c);
     if (problem.clusters[c].empty()) return name + " is empty";
     for (int v : problem.clusters[c]) {
-      if (!inRange(v)) {
-        return name + " names node " + std::to_string(v) + ", not an id in [0, " +
-               std::to_string(n) + ")";
-      }
+      if (!inRange(v)) return name + " names node " + id(v) + ", not an id" + ids;
       if (owner[v] >= 0) {
-        return "node " + std::to_string(v) + " is in cluster " + std::to_string(owner[v]) +
-               " and in " + name + " (clusters must be disjoint)";
+        return "node " + id(v) + " is in " + cluster_word + " " + id(owner[v]) + " and in " + name +
+               " (" + cluster_word + "s must be disjoint)";
       }
       owner[v] = static_cast<int>(c);
     }
   }
   if (!problem.clusters.empty()) {
     for (int v = 0; v < n; ++v) {
-      if (owner[v] < 0) return "node " + std::to_string(v) + " is in no cluster";
+      if (owner[v] < 0) return "node " + id(v) + " is in no " + cluster_word;
     }
   } else {
     for (int v = 0; v < n; ++v) owner[v] = v;
@@ -78,13 +78,12 @@ std::optional<std::string> checkProblem(const TourProblem& problem) {
     const std::size_t num_clusters =
         problem.clusters.empty() ? static_cast<std::size_t>(n) : problem.clusters.size();
     if (s == e && num_clusters != 1) {
-      return "start and end are both node " + std::to_string(s) + ": only a one-" +
-             unitName(problem) +
+      return "start and end are both node " + id(s) + ": only a one-" + unitName(problem) +
              " problem starts and ends at one node (a closed tour returns to its start by itself)";
     }
     if (s != e && owner[s] == owner[e]) {
-      return "start " + std::to_string(s) + " and end " + std::to_string(e) +
-             " are both in cluster " + std::to_string(owner[s]) + ", which is visited once";
+      return "start " + id(s) + " and end " + id(e) + " are both in " + cluster_word + " " +
+             id(owner[s]) + ", which is visited once";
     }
   }
   return std::nullopt;

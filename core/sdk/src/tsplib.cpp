@@ -3,19 +3,24 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "surfscout/sdk/files.hpp"
+#include "surfscout/sdk/format.hpp"
+#include "surfscout/sdk/memory_budget.hpp"
 #include "surfscout/sdk/tour.hpp"
 
 namespace surfscout {
 namespace {
 
-// 20000 nodes: a 3.2 GB distance matrix, already more than a laptop spares.
+// 20000 nodes: a 3.2 GB distance matrix, already more than a laptop spares;
+// the memory budget may refuse fewer.
 constexpr long long kMaxDimension = 20000;
+// An explicit 20000-node matrix in text is about 1.5 GB; its upper triangle fits.
+constexpr std::size_t kMaxInstanceBytes = std::size_t{1} << 30;
 
 /// Optima reported by Fischetti, Salazar González & Toth (1997) for the
 /// GTSP-LIB instances the project benchmarks against (../shared/gtsplib).
@@ -39,8 +44,13 @@ class TsplibParser {
     if (std::filesystem::is_directory(file_, error)) {
       throw TsplibError(file_.string() + ": is a folder, not an instance file");
     }
-    std::ifstream in(file_);
-    if (!in) throw TsplibError(file_.string() + ": cannot open the file");
+    std::string text;
+    try {
+      text = readFileLimited(file_, kMaxInstanceBytes, "TSPLIB/GTSP-LIB instance", kMaxStreamBytes);
+    } catch (const FileReadError& e) {
+      throw TsplibError(e.what());
+    }
+    std::istringstream in(text);
     for (std::string line; std::getline(in, line);) lines_.push_back(line);
   }
 
@@ -83,12 +93,21 @@ class TsplibParser {
     if (key == "NAME") {
       name_ = value;
     } else if (key == "TYPE") {
+      // GTSP-LIB files as distributed (GLNS.jl's among them) say "TSP" or
+      // "AGTSP" with a comment; GTSP_SETS is what makes an instance a GTSP.
       type_ = value.substr(0, value.find_first_of(" \t("));
-      if (type_ != "TSP" && type_ != "GTSP") {
-        fail(line, "TYPE " + value + " is not supported (TSP or GTSP)");
+      if (type_ != "TSP" && type_ != "GTSP" && type_ != "AGTSP") {
+        fail(line, "TYPE " + value + " is not supported (TSP, GTSP or AGTSP)");
       }
     } else if (key == "DIMENSION") {
       dimension_ = positive(value, key, line);
+      // The parser and the solvers hold the distances three times over.
+      const double n = dimension_;
+      requireWithinMemoryBudget(
+          3 * sizeof(double) * n * n,
+          file_.string() + ":" + std::to_string(line) + ": DIMENSION " + value,
+          "three " + value + " x " + value + " matrices of doubles",
+          "use a smaller instance or set a larger budget");
     } else if (key == "GTSP_SETS") {
       num_sets_ = positive(value, key, line);
     } else if (key == "EDGE_WEIGHT_TYPE") {
@@ -268,6 +287,24 @@ class TsplibParser {
     }
   }
 
+  /// The solvers reverse tour segments, which is only right when every
+  /// distance is the same both ways (an AGTSP instance may still be).
+  void requireSymmetric(int n, int line) const {
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const double ij = weights_[static_cast<std::size_t>(i) * n + j];
+        const double ji = weights_[static_cast<std::size_t>(j) * n + i];
+        if (ij != ji) {
+          fail(line, "the distance from node " + std::to_string(i + 1) + " to " +
+                         std::to_string(j + 1) + " is " + formatNumber(ij) + " and back " +
+                         formatNumber(ji) +
+                         ": asymmetric instances are not supported (the tour solvers assume "
+                         "symmetric distances)");
+        }
+      }
+    }
+  }
+
   TsplibInstance finish() {
     const int end = lastLine();
     if (dimension_ == 0) fail(end, "no DIMENSION");
@@ -287,9 +324,9 @@ class TsplibParser {
     } else if (weights_.empty()) {
       fail(end, "no EDGE_WEIGHT_SECTION (EDGE_WEIGHT_TYPE EXPLICIT needs one)");
     }
-    if (type_ == "GTSP" && num_sets_ == 0) fail(end, "TYPE GTSP without GTSP_SETS");
-    if (type_ == "TSP" && num_sets_ > 0) fail(end, "TYPE TSP with GTSP_SETS (use TYPE GTSP)");
+    if (type_ != "TSP" && num_sets_ == 0) fail(end, "TYPE " + type_ + " without GTSP_SETS");
     if (num_sets_ > 0 && sets_.empty()) fail(end, "GTSP_SETS without a GTSP_SET_SECTION");
+    requireSymmetric(n, end);
 
     TsplibInstance instance;
     instance.name = name_;
@@ -300,7 +337,7 @@ class TsplibParser {
     };
     instance.problem.clusters = sets_;
     instance.problem.closed = true;
-    if (auto error = checkProblem(instance.problem)) fail(sets_line_, *error);
+    if (auto error = checkProblem(instance.problem, 1, "set")) fail(sets_line_, *error);
     instance.matrix.assign(n, std::vector<double>(n));
     for (int i = 0; i < n; ++i) {
       std::copy_n(weights_.begin() + static_cast<std::ptrdiff_t>(i) * n, n,

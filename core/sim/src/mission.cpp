@@ -345,8 +345,15 @@ void Mission::writeResults() {
 
 void checkRunInputs(const LoadedConfig& config, const PluginHost& host) {
   constructPlugins(config, host.registry());
-  buildScene(config.root.getSection("scene"));
+  const Scene scene = buildScene(config.root.getSection("scene"));
   loadRobot(config.root.getSection("robot"));
+  // The ground truth takes the map's resolution, which a map knows once set up.
+  const auto map = host.registry().create<VolumetricMap>(config.root.getPlugin("map"));
+  map->setup(scene.box_W);
+  RefereeOptions referee;
+  referee.map_resolution_m = map->resolution();
+  referee.surface_spacing_m = config.root.getSection("run").getDouble("ground_truth_spacing_m");
+  requireGroundTruthWithinBudget(scene, referee);
 }
 
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,

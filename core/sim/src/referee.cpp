@@ -1,13 +1,38 @@
 #include "surfscout/sim/referee.hpp"
 
+#include "surfscout/sdk/memory_budget.hpp"
 #include "surfscout/sdk/timing.hpp"
 
 namespace surfscout {
+
+void requireGroundTruthWithinBudget(const Scene& scene, const RefereeOptions& options) {
+  double area_m2 = 0;
+  for (const Eigen::Vector3i& t : scene.mesh_W.triangles) {
+    const Vec3 a = scene.mesh_W.vertices[t[0]].cast<double>();
+    area_m2 += 0.5 * (scene.mesh_W.vertices[t[1]].cast<double>() - a)
+                         .cross(scene.mesh_W.vertices[t[2]].cast<double>() - a)
+                         .norm();
+  }
+  const Vec3 cells = freeSpaceGridCells(scene.box_W, options.map_resolution_m);
+  requireWithinMemoryBudget(
+      groundTruthBytes(scene.box_W, options.map_resolution_m, area_m2, options.surface_spacing_m),
+      "the ground truth",
+      fmt::format(
+          "{:.3g} voxels of {} m in the box, from the map's resolution (map.resolution_m) and "
+          "scene.box_min_m/box_max_m, and {:.3g} surface samples {} m apart "
+          "(run.ground_truth_spacing_m) over {:.0f} m^2 of mesh",
+          cells.prod(), options.map_resolution_m,
+          area_m2 / (options.surface_spacing_m * options.surface_spacing_m),
+          options.surface_spacing_m, area_m2),
+      "coarsen the map's resolution or run.ground_truth_spacing_m, shrink the box, or set a "
+      "larger budget");
+}
 
 Referee::Referee(const Scene& scene, const RobotModel& robot, const SensorModel& sensor,
                  const RefereeOptions& options, std::map<std::string, double>& cpu_s,
                  MissionLog& log)
     : options_(options) {
+  requireGroundTruthWithinBudget(scene, options);
   const Vec3& start = scene.start.p_W;
   {
     ScopedCpuTimer timer(cpu_s, "ground_truth");

@@ -5,13 +5,13 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <sstream>
 #include <vector>
 
 #include "surfscout/host/plugin_host.hpp"
+#include "surfscout/sdk/files.hpp"
 
 namespace surfscout {
 namespace {
@@ -53,12 +53,11 @@ std::string readText(const std::filesystem::path& urdf) {
   std::error_code ec;
   if (!std::filesystem::exists(urdf, ec)) fail(urdf, "file does not exist");
   if (!std::filesystem::is_regular_file(urdf, ec)) fail(urdf, "not a regular file");
-  std::ifstream in(urdf, std::ios::binary);
-  if (!in.is_open()) fail(urdf, "file cannot be opened for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail(urdf, "file cannot be read");
-  return text.str();
+  try {
+    return readFileLimited(urdf, kMaxTextInputBytes, "URDF file");
+  } catch (const FileReadError& e) {
+    throw RobotError(std::string("robot URDF ") + e.what());
+  }
 }
 
 Transform toTransform(const urdf::Pose& pose) {

@@ -1,5 +1,7 @@
 #include "surfscout/sim/scene.hpp"
 #include "surfscout/sdk/format.hpp"
+#include "surfscout/sdk/memory_budget.hpp"
+#include "surfscout/sdk/ply.hpp"
 
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -7,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -36,12 +39,36 @@ struct RawMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
+/// What assimp would allocate, bounded before it reads: a PLY header's
+/// counts against the file's size (assimp reserves by them), and the file
+/// against the memory budget (assimp's scene takes several times a file's
+/// bytes; ten covers the text formats).
+void requireReadableBounded(const std::filesystem::path& file, const std::string& where) {
+  constexpr double kAssimpBytesPerFileByte = 10;
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".ply") {
+    try {
+      checkPlyCounts(file);
+    } catch (const PlyError& e) {
+      throw SceneError(where + ": cannot read the mesh: " + e.what());
+    }
+  }
+  std::error_code error;
+  const double bytes = static_cast<double>(std::filesystem::file_size(file, error));
+  requireWithinMemoryBudget(kAssimpBytesPerFileByte * bytes, where,
+                            "reading a mesh file of " + formatBytes(bytes),
+                            "simplify the mesh or set a larger budget");
+}
+
 RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where) {
   std::error_code error;
   if (!std::filesystem::exists(file, error)) throw SceneError(where + ": file does not exist");
   if (!std::filesystem::is_regular_file(file, error)) {
     throw SceneError(where + ": not a regular file");
   }
+  requireReadableBounded(file, where);
   Assimp::Importer importer;
   // COLLADA declares its up axis and assimp would rotate Z-up data to Y-up;
   // the data is kept as written and `up_axis` says how to read it. The

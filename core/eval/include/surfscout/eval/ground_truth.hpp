@@ -57,6 +57,12 @@ struct FreeSpaceGroundTruth {
 /// as doubles so that a huge box can be rejected before any conversion.
 Vec3 freeSpaceGridCells(const Aabb& box_W, double resolution_m);
 
+/// An upper estimate of what the ground truth allocates: the free-space grid
+/// of `box_W` at `resolution_m` (computeFreeSpace, its flood fills and the
+/// observability pass) and the surface samples of `area_m2` at `spacing_m`
+/// (sampleSurface and the coverage state), in bytes.
+double groundTruthBytes(const Aabb& box_W, double resolution_m, double area_m2, double spacing_m);
+
 /// Exact overlap test of a triangle and a closed box (separating axis theorem,
 /// Akenine-Möller 2001): touching counts as overlapping.
 bool triangleIntersectsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box);

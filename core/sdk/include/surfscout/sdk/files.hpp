@@ -30,14 +30,16 @@ class FileReadError : public InputError {
 
 /// Limits of the inputs a user writes by hand or a tool writes small.
 inline constexpr std::size_t kMaxTextInputBytes = std::size_t{16} << 20;  // configs, sweeps, URDF
+/// What a pipe or a device may deliver when a regular file may be larger.
+inline constexpr std::size_t kMaxStreamBytes = std::size_t{256} << 20;
 
 /// Reads the whole of `file` (read as `what`, e.g. "config file"), refusing
 /// more than `max_bytes`: a regular file by its size, before anything is
 /// read; anything else (a pipe, a character device such as /dev/zero) by
-/// stopping one byte past the limit. A folder or a missing file is refused
-/// too. Throws FileReadError.
+/// stopping past `max_stream_bytes` (default: `max_bytes`). A folder or a
+/// missing file is refused too. Throws FileReadError.
 std::string readFileLimited(const std::filesystem::path& file, std::size_t max_bytes,
-                            const std::string& what);
+                            const std::string& what, std::size_t max_stream_bytes = 0);
 
 /// Writes `bytes` to `file`: into a new temporary file beside it, created
 /// exclusively (a link or file already at any name is never opened), then

@@ -27,17 +27,23 @@ class PlyError : public InputError {
   explicit PlyError(const std::string& message) : InputError("PLY error", message) {}
 };
 
-/// Writes `points` to `file` atomically: the data go to "<file>.tmp" in the
-/// same folder, which is then renamed over `file`, so a reader never sees a
-/// half-written file. Throws PlyError when the file cannot be written.
+/// Writes `points` to `file` atomically (writeFileAtomically: a reader never
+/// sees a half-written file, a planted link is replaced, not followed).
+/// Throws FileWriteError when the file cannot be written.
 void writeSurfacePly(const std::filesystem::path& file, const std::vector<SurfacePoint>& points);
 
 /// Reads the vertices of `file`. A file without normals gives NaN normals, one
 /// without a `confidence` property NaN confidences, so that a caller cannot
 /// mistake "not stored" for a value. Throws PlyError naming the file and the
 /// violated rule (not a PLY file, unsupported format, no x/y/z, truncated data,
-/// unparsable number).
+/// unparsable number, counts the data cannot hold, a file over a third of the
+/// memory budget or a stream over kMaxStreamBytes).
 std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file);
+
+/// Checks a PLY file's header against its size without reading its data: for
+/// a reader that allocates by the header's counts (Assimp, for a scene's
+/// mesh). Throws PlyError when the counts need more bytes than the file has.
+void checkPlyCounts(const std::filesystem::path& file);
 
 /// 8-bit RGB colour per mesh vertex.
 struct Rgb {

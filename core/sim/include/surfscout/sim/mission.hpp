@@ -40,9 +40,11 @@ RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
 
 /// What `surfscout validate` and a sweep check before anything runs:
 /// constructPlugins, then the scene (mesh file, box, start; buildScene) and
-/// the robot (URDF; loadRobot). Throws what those throw. What needs the
-/// free-space ground truth (a start inside the structure, a box thinner than
-/// one map cell) is left to the run.
+/// the robot (URDF; loadRobot), and the ground truth's size against the
+/// memory budget (requireGroundTruthWithinBudget, with the map set up on the
+/// box for its resolution). Throws what those throw. What needs the
+/// free-space ground truth itself (a start inside the structure, a box
+/// thinner than one map cell) is left to the run.
 void checkRunInputs(const LoadedConfig& config, const PluginHost& host);
 
 }  // namespace surfscout

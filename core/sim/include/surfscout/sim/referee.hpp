@@ -31,6 +31,11 @@ struct RefereeOptions {
   double coverage_threshold_m = 0.05;  // run.coverage_threshold_m
 };
 
+/// Refuses (MemoryBudgetError, naming the keys that drive the size) a scene
+/// and options whose ground truth would exceed the memory budget: what
+/// `surfscout validate` checks and the Referee checks before it allocates.
+void requireGroundTruthWithinBudget(const Scene& scene, const RefereeOptions& options);
+
 class Referee {
  public:
   /// Computes the ground truth and the audit's hierarchy (CPU time under
