@@ -442,7 +442,9 @@ def summary_table(by_scene):
             cells = []
             for key, _, pattern in RUN_COLUMNS:
                 values = np.array([metric(r, key) for r in runs])
-                cells.append(f"{fmt(values.mean(), pattern)} ± {fmt(values.std(), pattern)}")
+                # The sample SD, as summary.md's: one run has none.
+                sd = values.std(ddof=1) if len(values) > 1 else math.nan
+                cells.append(f"{fmt(values.mean(), pattern)} ± {fmt(sd, pattern)}")
             rows.append([html.escape(scene), html.escape(group), str(len(runs))] + cells)
     return table(headers, rows)
 

@@ -1,7 +1,7 @@
 # Integration tests: the CLI end to end.
 foreach(case version plugins validate_five_mistakes validate_configs bad_set bad_mesh missing_config
      run_quick config_folder validate_scene bad_yaml bad_out start_inside bad_numbers rerun_replaces
-     results_safety bounded_inputs)
+     results_safety bounded_inputs located_errors)
   add_test(NAME cli.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:surfscout>
                    ${PROJECT_SOURCE_DIR})
@@ -61,7 +61,7 @@ endforeach()
 # surfscout report (docs/reports.md): one short quick-scene run shared by the
 # report tests; `browser` opens the reports in headless Chromium.
 set(report_fixture ${CMAKE_CURRENT_BINARY_DIR}/report_fixture)
-foreach(case fixture bad_dirs bad_files run_report sweep_report browser)
+foreach(case fixture bad_dirs bad_files run_report sweep_report sweep_warnings browser)
   add_test(NAME report.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${case} $<TARGET_FILE:surfscout>
                    ${PROJECT_SOURCE_DIR} ${report_fixture} ${SURFSCOUT_REPORT_NODE_MODULES})
@@ -96,10 +96,23 @@ set_tests_properties(sweep.slurm PROPERTIES LABELS "integration;slurm" TIMEOUT 6
 
 # A plugin author's mistakes: the conformance runner's arguments, a plugin
 # failing during a run (tests/integration/plugin_faults_test.sh).
-foreach(case conformance_args run_failure plugin_path)
+foreach(case conformance_args run_failure plugin_path no_plugins)
   add_test(NAME plugin_faults.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_faults_test.sh ${case} $<TARGET_FILE:surfscout>
                    $<TARGET_FILE:surfscout_conformance_runner> ${SURFSCOUT_TEST_PLUGIN_DIR}
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(plugin_faults.${case} PROPERTIES LABELS integration TIMEOUT 300)
 endforeach()
+
+# kill -9 of `surfscout run` at 20 seeded moments over its length: the folder
+# keeps one whole result (docs/reliability.md).
+add_test(NAME faults.kill_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:surfscout>
+                 ${PROJECT_SOURCE_DIR} 20 7)
+set_tests_properties(faults.kill_run PROPERTIES LABELS integration TIMEOUT 300
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# The soak's short form (scripts/soak 12): 12 quick runs in one sweep, the
+# sweep process's RSS flat within 10 %; the 50-run result is in docs/reliability.md.
+add_test(NAME soak.sweep_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak 12 $<TARGET_FILE:surfscout>)
+set_tests_properties(soak.sweep_short PROPERTIES LABELS integration TIMEOUT 600)

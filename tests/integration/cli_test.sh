@@ -68,7 +68,7 @@ PY
       if "$bin" validate "$c" > "$work/out" 2>&1; then
         cat "$work/out"
       elif [ ! -d "$src/../shared/scenes" ] &&
-           grep -q "^scene error: scene.mesh = '.*/shared/scenes/.*': file does not exist$" "$work/out" &&
+           grep -q "^scene error: $c:[0-9]*:[0-9]*: scene.mesh = '.*/shared/scenes/.*': file does not exist$" "$work/out" &&
            [ "$(wc -l < "$work/out")" -eq 1 ]; then
         echo "$c: keys and plugins OK; scene not checked: ../shared/scenes is absent"
       else
@@ -314,6 +314,21 @@ PY
       env SURFSCOUT_MEMORY_BUDGET_MB=1000 "$bin" tour "$work/big.tsp"
     check "SURFSCOUT_MEMORY_BUDGET_MB = 'lots': expected a positive whole number" \
       env SURFSCOUT_MEMORY_BUDGET_MB=lots "$bin" validate "$src/configs/quick_rh_nbv.yaml"
+    ;;
+  located_errors)
+    # Scene and robot errors found after validation name the line of the key
+    # (or the --set) as config errors do.
+    printf 'scene:\n  mesh: builtin:quick\n  start: [2, 0, 1, 0]\nrun: {max_time_s: 10}\n' > "$work/c.yaml"
+    check "^scene error: $work/c.yaml:3:10: scene.start = \[2, 0, 1\]: inside the structure" \
+      "$bin" run "$work/c.yaml" --out "$work/r" --no-progress
+    check "^scene error: --set scene.start=\[2,0,1,0\]: scene.start = \[2, 0, 1\]: inside the structure" \
+      "$bin" run "$src/configs/quick_rh_nbv.yaml" --set 'scene.start=[2,0,1,0]' --out "$work/r" --no-progress
+    printf 'scene:\n  mesh: builtin:quick\n  start: [-5, 0, 1, 1e300]\n' > "$work/yaw.yaml"
+    check "^scene error: $work/yaw.yaml:3:10: scene.start = \[-5, 0, 1, 1e+300\]: the yaw" "$bin" validate "$work/yaw.yaml"
+    echo "not xml" > "$work/bad.urdf"
+    printf 'scene: {mesh: builtin:quick}\nrobot:\n  urdf: %s\n' "$work/bad.urdf" > "$work/robot.yaml"
+    check "$work/robot.yaml:3:9: robot URDF $work/bad.urdf: not an XML file" "$bin" validate "$work/robot.yaml"
+    check "the config holds no keys" "$bin" validate /dev/null
     ;;
   *)
     fail "unknown case $case_name"

@@ -92,6 +92,27 @@ YAML
     grep -q "printf while registering" "$work/p.err" || fail "the plugin's output is lost"
     grep -q "std::cout while registering" "$work/p.err" || fail "the plugin's std::cout output is lost"
     ;;
+  no_plugins)
+    # A config's plugin_paths runs the library's code when loaded: validate
+    # runs it; validate --no-plugins loads nothing and checks the rest.
+    cat > "$work/c.yaml" <<YAML
+plugin_paths: [$plugins/libtest_printing_register.so]
+scene: {mesh: builtin:quick}
+planner: {type: rh_nbv, sampler: {type: test_printing_sampler}}
+YAML
+    "$bin" validate "$work/c.yaml" > "$work/out" 2>&1
+    grep -q "printf while registering" "$work/out" || { cat "$work/out"; fail "validate did not load the library"; }
+    SURFSCOUT_PLUGIN_PATH="$plugins" "$bin" validate --no-plugins "$work/c.yaml" > "$work/out" 2>&1 \
+      || { cat "$work/out"; fail "validate --no-plugins failed"; }
+    cat "$work/out"
+    if grep -q "while registering" "$work/out"; then fail "--no-plugins ran the library's code"; fi
+    grep -q "OK without loading plugins" "$work/out" || fail "no OK line"
+    grep -q "planner 'rh_nbv' (planner)" "$work/out" || fail "the unchecked planner is not named"
+    expect 2 "scene.start = [1, 2, 3]: needs 4 values" \
+      "$bin" validate --no-plugins "$work/c.yaml" --set 'scene.start=[1,2,3]'
+    expect 2 "run.max_time_s = -1: out of range" \
+      "$bin" validate --no-plugins "$work/c.yaml" --set run.max_time_s=-1
+    ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "plugin_faults.$case_name: ok"

@@ -122,6 +122,7 @@ PY
 metrics.json|text = text[:-20]|metrics.json: not valid JSON
 metrics.json|m = json.loads(text); del m["surface_coverage"]; text = json.dumps(m)|metrics.json: missing key 'surface_coverage'
 metrics.json|m = json.loads(text); m["collisions"] = -1; text = json.dumps(m)|metrics.json: key 'collisions' = -1: must be a non-negative integer
+metrics.json|text = text.rstrip()[:-1] + ', "huge": 1e999}'|metrics.json: not valid JSON
 metrics.json|m = json.loads(text); m["surface_coverage"] = 7.5; text = json.dumps(m)|metrics.json: key 'surface_coverage' = 7.5: must be a number in [0, 1] or null
 metrics.json|m = json.loads(text); m["path_length_m"] = -3; text = json.dumps(m)|metrics.json: key 'path_length_m' = -3: must be a non-negative number
 metrics.json|m = json.loads(text); m["coverage_curve"][0]["explored_free_fraction"] = 1.5; text = json.dumps(m)|coverage_curve[0]: key 'explored_free_fraction' = 1.5: must be a number in [0, 1] or null
@@ -184,6 +185,38 @@ data = json.loads(text[text.index("] = ") + 4:].rstrip().rstrip(";"))
 # The 12 x 12 x 5 m box of the quick scene in 4 x 4 x 5 m sectors.
 if len(data["sectors"]) != 9: sys.exit(f"FAIL: {len(data['sectors'])} sectors, expected 9")
 PY
+    ;;
+  sweep_warnings)
+    # A real sweep's plan: a run whose metrics.json was damaged by hand is
+    # left out with a warning (as `sweep --aggregate` says), and the summary's
+    # spread is the sample SD, as summary.md's.
+    cat > "$work/tiny.yaml" <<EOF
+name: tiny
+config: $src/configs/{scene}_{planner}.yaml
+scenes: [quick]
+planners: [pattern]
+seeds: [1, 2, 3]
+set:
+  run.max_time_s: 40
+  run.save_octomap: false
+EOF
+    "$bin" sweep "$work/tiny.yaml" --out "$work/s" --no-progress > "$work/sweep.log" 2>&1 \
+      || { cat "$work/sweep.log"; fail "the sweep failed"; }
+    expect_report "$work/s" 0 "report.html"
+    /usr/bin/python3 - "$work/s" <<'PY' || exit 1
+import json, re, statistics, sys
+root = sys.argv[1]
+paths = [json.load(open(f"{root}/runs/quick/pattern/seed_{s}/metrics.json"))["path_length_m"] for s in (1, 2, 3)]
+html = open(f"{root}/report.html").read()
+row = re.search(r"<td>quick</td><td>pattern</td><td>3</td><td>[^<]*</td><td>([^<]*)</td>", html)
+if not row: sys.exit("FAIL: no summary row for pattern with 3 seeds")
+want = f"{statistics.mean(paths):.1f} ± {statistics.stdev(paths):.1f}"
+if row.group(1) != want: sys.exit(f"FAIL: path cell '{row.group(1)}', expected the sample SD: '{want}'")
+PY
+    echo "{ not json" > "$work/s/runs/quick/pattern/seed_2/metrics.json"
+    expect_report "$work/s" 0 "warning: $work/s/runs/quick/pattern/seed_2/metrics.json: missing or not a complete result"
+    [[ "$(cat "$work/s/report.html")" == *"<td>quick</td><td>pattern</td><td>2</td>"* ]] \
+      || fail "the damaged run is still counted"
     ;;
   browser)
     [ -d "$node_modules/playwright-core" ] || fail "no playwright-core in '$node_modules' (build surfscout_report)"

@@ -162,7 +162,7 @@ EOF
     "$bin" sweep "$work/twice.yaml" --out "$work/out" --dry-run > "$work/out.log" 2>&1
     rc=$?
     [ $rc -eq 2 ] || { cat "$work/out.log"; fail "duplicate variant: expected exit 2, got $rc"; }
-    grep -q "twice.yaml:8:3: overrides.fast = fast: listed twice" "$work/out.log" \
+    grep -q "twice.yaml:8:3: overrides.fast: key given twice (first on line 7)" "$work/out.log" \
       || { cat "$work/out.log"; fail "duplicate variant message"; }
 
     # A missing mesh is found when the sweep validates its configs: exit 2,

@@ -180,14 +180,6 @@ TEST_F(ConfigTest, SectionThatIsNotAMap) {
   EXPECT_THAT(d.rule, HasSubstr("expected a map"));
 }
 
-TEST_F(ConfigTest, DuplicateKey) {
-  const auto all = errors("seed: 1\nseed: 2\nrun: {name: a}\n");
-  ASSERT_FALSE(all.empty());
-  EXPECT_EQ(all[0].path, "seed");
-  EXPECT_EQ(all[0].line, 2);
-  EXPECT_THAT(all[0].rule, HasSubstr("duplicate key"));
-}
-
 TEST_F(ConfigTest, YamlSyntaxErrorHasALine) {
   const auto d = only("run: {name: a\nseed: [\n");
   EXPECT_GT(d.line, 0);
@@ -257,6 +249,41 @@ TEST_F(ConfigTest, SetOfOneListElementSaysHowToSetTheList) {
   EXPECT_EQ(d.source, "--set sampler.offset_m.0=1");
   EXPECT_THAT(d.rule,
               HasSubstr("a list is set whole, not by element: --set sampler.offset_m=[...]"));
+}
+
+TEST_F(ConfigTest, AnErrorInsideAListGivenBySetIsLocatedAtTheSet) {
+  const auto all = errors(kValid, {parseOverride("sampler.offset_m=[a,b,c]")});
+  ASSERT_FALSE(all.empty());
+  for (const auto& d : all) {
+    EXPECT_EQ(d.source, "--set sampler.offset_m=[a,b,c]") << d.format();
+    EXPECT_EQ(d.line, 0);
+  }
+}
+
+TEST_F(ConfigTest, AHugeValueIsEchoedAbbreviated) {
+  const std::string huge(1 << 20, 'x');
+  const auto d = only("run: {name: a}\nsampler: {mode: " + huge + "}\n");
+  EXPECT_LT(d.format().size(), 400u);
+  EXPECT_THAT(d.format(), HasSubstr("... (1048576 characters)"));
+  const auto set = only(kValid, {parseOverride("sampler.mode=" + huge)});
+  EXPECT_LT(set.format().size(), 500u);
+}
+
+TEST_F(ConfigTest, AnEmptyOrCommentsOnlyConfigIsRefused) {
+  for (const char* text : {"", "# nothing here\n", "{}\n", "---\n"}) {
+    const auto d = only(text);
+    EXPECT_THAT(d.rule, HasSubstr("the config holds no keys")) << text;
+  }
+}
+
+TEST_F(ConfigTest, AKeyGivenTwiceIsRefusedAtItsSecondPlace) {
+  const auto all = errors("seed: 1\nrun: {name: a}\nsampler:\n  step_m: 1\n  step_m: 2\nseed: 3\n");
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].path, "sampler.step_m");
+  EXPECT_EQ(all[0].line, 5);
+  EXPECT_THAT(all[0].rule, HasSubstr("key given twice (first on line 4)"));
+  EXPECT_EQ(all[1].path, "seed");
+  EXPECT_EQ(all[1].line, 6);
 }
 
 TEST_F(ConfigTest, PluginPathsThatIsNotAListIsReportedOnce) {

@@ -140,7 +140,7 @@ TEST_F(RobotTest, FileErrorsNameTheFile) {
 
 TEST_F(RobotTest, ParseErrorsCarryUrdfdomsReason) {
   const auto broken = write("<robot name=\"r\"><link name=\"a\">");
-  EXPECT_THAT(errorOf(broken), AllOf(HasSubstr(broken.string()), HasSubstr("not a valid URDF")));
+  EXPECT_THAT(errorOf(broken), AllOf(HasSubstr(broken.string()), HasSubstr("not an XML file")));
   EXPECT_THAT(errorOf(write("<model/>")),
               AllOf(HasSubstr("not a valid URDF"), HasSubstr("'robot' element")));
   EXPECT_THAT(errorOf(write("<robot name=\"r\"/>")),
@@ -182,15 +182,26 @@ TEST_F(RobotTest, MalformedOrNonPositiveSizesAreRejected) {
   EXPECT_THAT(errorOf(writeRobot(collision("<box size=\"1 1\"/>"))),
               AllOf(HasSubstr("malformed"), HasSubstr("3 expected")));
   EXPECT_THAT(errorOf(writeRobot(collision("<box size=\"1 -1 1\"/>"))),
-              AllOf(HasSubstr("box size '1 -1 1'"), HasSubstr("positive")));
+              AllOf(HasSubstr("box size '1 -1 1'"), HasSubstr("in (0, 20] m")));
   EXPECT_THAT(errorOf(writeRobot(collision("<box size=\"0 1 1\"/>"))),
-              AllOf(HasSubstr("box size '0 1 1'"), HasSubstr("positive")));
+              AllOf(HasSubstr("box size '0 1 1'"), HasSubstr("in (0, 20] m")));
   EXPECT_THAT(errorOf(writeRobot(collision("<cylinder radius=\"-0.3\" length=\"0.2\"/>"))),
-              AllOf(HasSubstr("cylinder radius"), HasSubstr("positive")));
+              AllOf(HasSubstr("cylinder radius"), HasSubstr("in (0, 20] m")));
   EXPECT_THAT(errorOf(writeRobot(collision("<cylinder length=\"0.2\"/>"))),
               AllOf(HasSubstr("malformed"), HasSubstr("both length and radius")));
   EXPECT_THAT(errorOf(writeRobot(collision("<sphere radius=\"0\"/>"))),
-              AllOf(HasSubstr("sphere radius"), HasSubstr("positive")));
+              AllOf(HasSubstr("sphere radius"), HasSubstr("in (0, 20] m")));
+  // A size no robot has: every pose would collide and the run never move.
+  EXPECT_THAT(errorOf(writeRobot(collision("<cylinder radius=\"1e300\" length=\"0.2\"/>"))),
+              AllOf(HasSubstr("cylinder radius 1e+300"), HasSubstr("in (0, 20] m")));
+}
+
+TEST_F(RobotTest, WhatIsNotPlainXmlIsNamedAsSuch) {
+  EXPECT_THAT(errorOf(write("robot: {name: r}\n")), HasSubstr("not an XML file"));
+  EXPECT_THAT(errorOf(write("")), HasSubstr("not an XML file"));
+  EXPECT_THAT(errorOf(write("<?xml version=\"1.0\"?>\n<!DOCTYPE r [<!ENTITY a \"aaaa\">"
+                            "<!ENTITY b \"&a;&a;&a;&a;\">]>\n<robot name=\"&b;\"/>")),
+              HasSubstr("document type declaration"));
 }
 
 TEST_F(RobotTest, MovingCameraMountIsRejected) {

@@ -411,7 +411,20 @@ TEST(SceneErrors, NameTheFileAndTheRule) {
               AllOf(HasSubstr("scene.start = [1, 2, 3]"), HasSubstr("needs 4 values")));
   EXPECT_THAT(sceneError(builtin("nowhere")),
               AllOf(HasSubstr("builtin:nowhere"),
-                    HasSubstr("unknown builtin scene (known: cathedral, plant, quick)")));
+                    HasSubstr("unknown builtin scene (known: builtin:cathedral, builtin:plant, "
+                              "builtin:quick)")));
+  EXPECT_THAT(sceneError(sceneParams({{"mesh", std::string("")}})),
+              AllOf(HasSubstr("scene.mesh = ''"), HasSubstr("empty: name a mesh file")));
+  EXPECT_THAT(sceneError(with(fileScene(cube), {{"start", std::vector<double>{-4, 0, 1, 1e300}}})),
+              AllOf(HasSubstr("scene.start = [-4, 0, 1, 1e+300]"),
+                    HasSubstr("yaw (4th value) must be in [-2 pi, 2 pi] rad")));
+  // A 400-byte PLY claiming 2e8 vertices is refused before assimp reserves for them.
+  EXPECT_THAT(sceneError(sceneParams(fileScene(dir.write(
+                  "claims.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 200000000\nproperty float x\nproperty "
+                  "float y\nproperty float z\nelement face 1\nproperty list uchar int "
+                  "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")))),
+              AllOf(HasSubstr("claims.ply"), HasSubstr("declares 200000000 vertex rows")));
   EXPECT_THAT(sceneError(sceneParams(
                   {{"mesh", std::string("builtin:quick")}, {"up_axis", std::string("y")}})),
               AllOf(HasSubstr("scene.up_axis"), HasSubstr("builtin scenes are z-up")));

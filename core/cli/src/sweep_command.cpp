@@ -90,15 +90,7 @@ int runSweepCommand(const SweepOptions& options) {
     if (!options.aggregate.empty()) {
       const fs::path out_dir = fs::absolute(options.aggregate).lexically_normal();
       const Sweep sweep = readSweepPlan(out_dir);
-      // Runs write metrics.json last and atomically: a final folder without a
-      // readable one was changed by hand, and the summary leaves it out.
-      for (const SweepRun& run : sweep.runs) {
-        if (inspectRun(out_dir, run) == RunState::kInterrupted &&
-            fs::exists(finalRunDir(out_dir, run))) {
-          std::cerr << "warning: " << (finalRunDir(out_dir, run) / "metrics.json").string()
-                    << ": missing or not a complete result; the run counts as interrupted\n";
-        }
-      }
+      warnIncompleteRuns(sweep, out_dir, std::cerr);
       std::cout << writeSweepSummary(sweep, out_dir);
       return 0;
     }

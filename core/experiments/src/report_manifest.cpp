@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "surfscout/experiments/sweep_plan.hpp"
 #include "surfscout/experiments/sweep_runs.hpp"
 #include "surfscout/sdk/errors.hpp"
+#include "surfscout/sdk/files.hpp"
 #include "surfscout/sdk/format.hpp"
 #include "surfscout/sdk/ply.hpp"
 #include "surfscout/sdk/types.hpp"
@@ -71,11 +73,11 @@ Vec3 point3(const json& object, const std::string& key, const std::string& where
 
 /// The JSON in `file`; InputError naming the file when it cannot be read or parsed.
 json readJsonFile(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot be read");
+  const std::string text = readFileLimited(file, kMaxStreamBytes, "JSON file");
   try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number no double holds (1e999).
     throw InputError(file.string() + ": not valid JSON: " + e.what());
   }
 }
@@ -228,7 +230,12 @@ json describeRun(const fs::path& root, const fs::path& dir, const RunPlace& plac
     }
   }
   const json metrics = readJsonFile(dir / "metrics.json");
-  validateMetrics(metrics, dir / "metrics.json");
+  try {
+    validateMetrics(metrics, dir / "metrics.json");
+  } catch (const json::exception& e) {
+    // A value the checks read as a number or a count that does not fit one.
+    throw InputError((dir / "metrics.json").string() + ": " + e.what());
+  }
   validateTrajectory(dir / "trajectory.csv");
   const json sectors = sectorBoxes(dir / "planner_overlays.json");
   validatePly(dir / "surface.ply");
@@ -258,6 +265,7 @@ json describeSweep(const fs::path& root) {
   if (fs::exists(sweepPlanFile(root))) {
     try {
       const Sweep plan = readSweepPlan(root);
+      warnIncompleteRuns(plan, root, std::cerr);
       for (const SweepRun& run : plan.runs) {
         if (inspectRun(root, run) == RunState::kFinished) dirs.push_back(finalRunDir(root, run));
       }

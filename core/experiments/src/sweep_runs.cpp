@@ -84,6 +84,16 @@ RunState inspectRun(const fs::path& out_dir, const SweepRun& run) {
   return RunState::kNotStarted;
 }
 
+void warnIncompleteRuns(const Sweep& sweep, const fs::path& out_dir, std::ostream& err) {
+  for (const SweepRun& run : sweep.runs) {
+    if (inspectRun(out_dir, run) == RunState::kInterrupted &&
+        fs::exists(finalRunDir(out_dir, run))) {
+      err << "warning: " << (finalRunDir(out_dir, run) / kMetricsFileName).string()
+          << ": missing or not a complete result; the run counts as interrupted and is left out\n";
+    }
+  }
+}
+
 fs::path prepareRun(const fs::path& out_dir, const SweepRun& run,
                     const std::vector<std::string>& command) {
   const RunState state = inspectRun(out_dir, run);

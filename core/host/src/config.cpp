@@ -18,12 +18,25 @@
 
 namespace surfscout {
 
+namespace {
+
+/// A value (or a --set holding one) is echoed so the user can find it, not
+/// whole: a 1 MB string would bury the message.
+std::string abbreviated(const std::string& text) {
+  constexpr std::size_t kMaxChars = 120;
+  constexpr std::size_t kKeptChars = 100;
+  if (text.size() <= kMaxChars) return text;
+  return text.substr(0, kKeptChars) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+}  // namespace
+
 std::string Diagnostic::format() const {
   std::ostringstream out;
-  out << source;
+  out << abbreviated(source);
   if (line > 0) out << ":" << line << ":" << column;
   out << ": " << (path.empty() ? "<root>" : path);
-  if (!value.empty()) out << " = " << value;
+  if (!value.empty()) out << " = " << abbreviated(value);
   out << ": " << rule;
   return out.str();
 }
@@ -78,13 +91,16 @@ std::optional<long long> parseInt(const std::string& text) {
 class Validator {
  public:
   Validator(const Registry& registry, std::string source, std::filesystem::path base_dir,
-            std::map<std::string, std::string> overrides)
+            std::map<std::string, std::string> overrides, PluginLoading loading)
       : registry_(registry),
         source_(std::move(source)),
         base_dir_(std::move(base_dir)),
-        overrides_(std::move(overrides)) {}
+        overrides_(std::move(overrides)),
+        loading_(loading) {}
 
   std::vector<Diagnostic>& diagnostics() { return diagnostics_; }
+  const std::vector<std::string>& uncheckedPlugins() const { return unchecked_; }
+  const std::map<std::string, std::string>& locations() const { return locations_; }
 
   void report(const YAML::Node& node, const std::string& path, std::string value,
               std::string rule) {
@@ -136,6 +152,7 @@ class Validator {
                spec.rule() + "; leave the key out to get the default ('" +
                    std::get<PluginChoice>(*spec.default_value).type + "')");
       } else if (child.IsDefined() && !absent) {
+        recordLocation(child, key_path);
         if (auto value = validateValue(child, spec, key_path)) out.values[spec.name] = *value;
       } else if (spec.type == ParamType::kPlugin || spec.type == ParamType::kSection) {
         if (auto value = validateValue(YAML::Node(), spec, key_path)) {
@@ -157,13 +174,23 @@ class Validator {
     const std::string* best = nullptr;
     std::size_t best_length = 0;
     for (const auto& [set_path, text] : overrides_) {
-      if ((path == set_path || path.starts_with(set_path + ".")) &&
+      if ((path == set_path || path.starts_with(set_path + ".") ||
+           path.starts_with(set_path + "[")) &&
           (best == nullptr || set_path.size() > best_length)) {
         best = &text;
         best_length = set_path.size();
       }
     }
     return best;
+  }
+
+  void recordLocation(const YAML::Node& node, const std::string& path) {
+    if (const auto* set = overrideFor(path)) {
+      locations_[path] = *set;
+    } else if (node.Mark().line >= 0) {
+      locations_[path] = source_ + ":" + std::to_string(node.Mark().line + 1) + ":" +
+                         std::to_string(node.Mark().column + 1);
+    }
   }
 
   std::string unknownKeyRule(const std::string& key, const ParamSpecs& specs) const {
@@ -324,6 +351,10 @@ class Validator {
       return std::nullopt;
     }
     const PluginInfo* info = registry_.find(spec.plugin_interface, type);
+    if (!info && loading_ == PluginLoading::kNone) {
+      unchecked_.push_back(spec.plugin_interface + " '" + type + "' (" + path + ")");
+      return PluginChoice{type, std::make_shared<ParamSet>()};
+    }
     if (!info) {
       std::string known;
       for (const auto& name : registry_.names(spec.plugin_interface)) {
@@ -355,6 +386,9 @@ class Validator {
   std::string source_;
   std::filesystem::path base_dir_;
   std::map<std::string, std::string> overrides_;
+  PluginLoading loading_;
+  std::vector<std::string> unchecked_;
+  std::map<std::string, std::string> locations_;
   std::vector<Diagnostic> diagnostics_;
   std::vector<std::string> default_chain_;  // the default plugins being expanded
 };
@@ -411,9 +445,16 @@ std::optional<Diagnostic> applyOverride(YAML::Node& root, const Override& o,
 
 LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file, const std::string& source,
                       const std::filesystem::path& base_dir, const std::vector<Override>& overrides,
-                      const ParamSpecs& schema, PluginHost& host) {
+                      const ParamSpecs& schema, PluginHost& host, PluginLoading loading) {
   std::vector<Diagnostic> early;
-  if (!root || root.IsNull()) root.reset(YAML::Node(YAML::NodeType::Map));
+  // Every key has a default, so an empty file would run the whole default
+  // experiment for hours: what was meant is almost surely another file.
+  if (!root || root.IsNull() || (root.IsMap() && root.size() == 0)) {
+    throw ConfigError({Diagnostic{source, 0, 0, "", "",
+                                  "the config holds no keys (empty, or comments only); a config "
+                                  "chooses at least its scene and planner, e.g. "
+                                  "configs/quick_sbe.yaml"}});
+  }
   if (!root.IsMap()) {
     throw ConfigError({Diagnostic{source, root.Mark().line + 1, root.Mark().column + 1, "",
                                   describe(root), "the config must be a map"}});
@@ -430,14 +471,14 @@ LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file, const 
     }
   }
   // plugin_paths must be loaded before the plugin sections can be checked.
-  Validator validator(host.registry(), source, base_dir, override_sources);
+  Validator validator(host.registry(), source, base_dir, override_sources, loading);
   if (const ParamSpec* spec = schema.find("plugin_paths")) {
     ParamSpecs only;
     only.textList(spec->name, {}, spec->doc);
     YAML::Node subset(YAML::NodeType::Map);
     if (root["plugin_paths"]) subset["plugin_paths"] = root["plugin_paths"];
     ParamSet paths = validator.validateMap(subset, only, "", false);
-    if (validator.diagnostics().empty()) {
+    if (validator.diagnostics().empty() && loading == PluginLoading::kLoad) {
       const auto& list = paths.getTextList("plugin_paths");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::filesystem::path p(list[i]);
@@ -460,6 +501,8 @@ LoadedConfig loadTree(YAML::Node root, const std::filesystem::path& file, const 
   LoadedConfig config;
   config.file = file;
   config.root = validator.validateMap(root, schema, "", false);
+  config.unchecked_plugins = validator.uncheckedPlugins();
+  config.locations = validator.locations();
   // The whole-tree pass checks plugin_paths a second time.
   for (const Diagnostic& d : validator.diagnostics()) {
     if (d.path != "plugin_paths" && !d.path.starts_with("plugin_paths[")) early.push_back(d);
@@ -525,11 +568,11 @@ Override parseOverride(const std::string& arg) {
 }
 
 LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,
-                        const ParamSpecs& schema, PluginHost& host) {
+                        const ParamSpecs& schema, PluginHost& host, PluginLoading loading) {
   const std::string source = file.string();
   const YAML::Node root = parseYamlDocument(readYamlFile(file, "config"), source);
   const auto base_dir = std::filesystem::absolute(file).parent_path();
-  return loadTree(root, file, source, base_dir, overrides, schema, host);
+  return loadTree(root, file, source, base_dir, overrides, schema, host, loading);
 }
 
 LoadedConfig loadConfigText(const std::string& text, const std::string& source_name,
@@ -537,7 +580,16 @@ LoadedConfig loadConfigText(const std::string& text, const std::string& source_n
                             PluginHost& host) {
   const YAML::Node root = parseYamlDocument(text, source_name);
   return loadTree(root, source_name, source_name, std::filesystem::current_path(), overrides,
-                  schema, host);
+                  schema, host, PluginLoading::kLoad);
+}
+
+std::string configLocation(const LoadedConfig& config, const std::string& path) {
+  for (std::string key = path; !key.empty();) {
+    if (const auto it = config.locations.find(key); it != config.locations.end()) return it->second;
+    const auto dot = key.rfind('.');
+    key = dot == std::string::npos ? "" : key.substr(0, dot);
+  }
+  return config.file.string();
 }
 
 std::string toYaml(const ParamSet& params) {

@@ -1,6 +1,8 @@
 #include "surfscout/host/yaml_document.hpp"
 
 #include <fstream>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "surfscout/host/config.hpp"
@@ -21,6 +23,35 @@ std::string readYamlFile(const std::filesystem::path& file, const std::string& k
   return readFileLimited(file, kMaxTextInputBytes, kind + " file");
 }
 
+namespace {
+
+/// yaml-cpp keeps a key given twice and answers with the first: a config or
+/// sweep file saying `seeds:` twice would run what its reader did not mean.
+void reportDuplicateKeys(const YAML::Node& node, const std::string& path, const std::string& source,
+                         std::vector<Diagnostic>& out) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      reportDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, out);
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "";
+    const std::string child = path.empty() ? key : path + "." + key;
+    const YAML::Mark mark = it->first.Mark();
+    if (const auto [at, fresh] = first_line.emplace(key, mark.line + 1); !fresh) {
+      out.push_back(Diagnostic{
+          source, mark.line + 1, mark.column + 1, child, "",
+          "key given twice (first on line " + std::to_string(at->second) + "); give it once"});
+    }
+    reportDuplicateKeys(it->second, child, source, out);
+  }
+}
+
+}  // namespace
+
 YAML::Node parseYamlDocument(const std::string& text, const std::string& source) {
   std::vector<YAML::Node> documents;
   try {
@@ -36,7 +67,11 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& source)
     throw ConfigError({Diagnostic{source, mark.line + 1, mark.column + 1, "", "",
                                   "a second YAML document ('---'): the file must hold one"}});
   }
-  return documents.empty() ? YAML::Node() : documents.front();
+  if (documents.empty()) return YAML::Node();
+  std::vector<Diagnostic> duplicates;
+  reportDuplicateKeys(documents.front(), "", source, duplicates);
+  if (!duplicates.empty()) throw ConfigError(std::move(duplicates));
+  return documents.front();
 }
 
 }  // namespace surfscout

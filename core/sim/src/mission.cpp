@@ -23,6 +23,26 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+/// The config key a scene error names first ("scene.start = ...": "scene.start").
+std::string keyOf(const std::string& message) {
+  return message.substr(0, message.find_first_of(" :"));
+}
+
+/// Runs `f`, prefixing a SceneError or RobotError with where the config wrote
+/// the key it names, so that what is found after validation (a start inside
+/// the structure, a URDF that does not parse) points at a line as a config
+/// error does.
+template <class F>
+decltype(auto) locatedInConfig(const LoadedConfig& config, F&& f) {
+  try {
+    return f();
+  } catch (const SceneError& e) {
+    throw SceneError(configLocation(config, keyOf(e.what())) + ": " + e.what());
+  } catch (const RobotError& e) {
+    throw RobotError(configLocation(config, "robot.urdf") + ": " + e.what());
+  }
+}
+
 /// The run loop over its parts: the plugins fly the robot through the
 /// FlightEnvironment this class implements, the referee measures.
 class Mission final : private FlightEnvironment {
@@ -88,7 +108,7 @@ class Mission final : private FlightEnvironment {
 
 RunOutcome Mission::run() {
   const auto wall_start = Clock::now();
-  setUp();
+  locatedInConfig(config_, [&] { setUp(); });
   const ParamSet& run = config_.root.getSection("run");
   StopRules rules(run);
   Schedule explored_check(0, run.getDouble("explored_check_interval_s"));
@@ -341,19 +361,40 @@ void Mission::writeResults() {
   folder_.write(results);
 }
 
-}  // namespace
-
-void checkRunInputs(const LoadedConfig& config, const PluginHost& host) {
-  constructPlugins(config, host.registry());
-  const Scene scene = buildScene(config.root.getSection("scene"));
+Scene refereeInputs(const LoadedConfig& config) {
+  Scene scene = buildScene(config.root.getSection("scene"));
   loadRobot(config.root.getSection("robot"));
-  // The ground truth takes the map's resolution, which a map knows once set up.
-  const auto map = host.registry().create<VolumetricMap>(config.root.getPlugin("map"));
-  map->setup(scene.box_W);
+  return scene;
+}
+
+void runInputs(const LoadedConfig& config, const PluginHost& host) {
+  constructPlugins(config, host.registry());
+  const Scene scene = refereeInputs(config);
+  // Set up on the box, the map and the surface model check it against
+  // themselves (SceneError) and their own memory (MemoryBudgetError); the
+  // ground truth takes the map's resolution, which a map knows once set up.
+  const MissionPlugins plugins(config.root, host.registry());
+  plugins.call("surface", "construction and setup()", [&] {
+    host.registry().create<SurfaceModel>(config.root.getPlugin("surface"))->setup(scene.box_W);
+  });
   RefereeOptions referee;
-  referee.map_resolution_m = map->resolution();
+  referee.map_resolution_m = plugins.call("map", "construction, setup() and resolution()", [&] {
+    const auto map = host.registry().create<VolumetricMap>(config.root.getPlugin("map"));
+    map->setup(scene.box_W);
+    return map->resolution();
+  });
   referee.surface_spacing_m = config.root.getSection("run").getDouble("ground_truth_spacing_m");
   requireGroundTruthWithinBudget(scene, referee);
+}
+
+}  // namespace
+
+Scene checkRefereeInputs(const LoadedConfig& config) {
+  return locatedInConfig(config, [&] { return refereeInputs(config); });
+}
+
+void checkRunInputs(const LoadedConfig& config, const PluginHost& host) {
+  locatedInConfig(config, [&] { runInputs(config, host); });
 }
 
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,

@@ -116,13 +116,37 @@ std::map<std::string, int> countCollisionElements(const std::string& text) {
   return counts;
 }
 
-bool positiveFinite(double x) { return std::isfinite(x) && x > 0; }
+/// What urdfdom would report obscurely ("Error document empty.", "Could not
+/// find the 'robot' element"), said plainly: not XML at all, or a document
+/// type declaration, whose entities TinyXML does not expand (and which an
+/// "entity bomb" uses).
+void requireXml(const std::filesystem::path& urdf, const std::string& text) {
+  if (text.find("<!DOCTYPE") != std::string::npos || text.find("<!ENTITY") != std::string::npos) {
+    fail(urdf,
+         "holds a document type declaration (<!DOCTYPE or <!ENTITY): a URDF may not declare "
+         "entities; write the values out");
+  }
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  if (doc.Error()) {
+    fail(urdf, "not an XML file: " + std::string(doc.ErrorDesc()) + " at line " +
+                   std::to_string(doc.ErrorRow()) + ", column " + std::to_string(doc.ErrorCol()));
+  }
+}
+
+// A robot's collision geometry is metres across; beyond this it is a unit
+// slip (millimetres) or garbage, and every pose would collide.
+constexpr double kMaxShapeSize_m = 20;
+
+bool positiveFinite(double x) { return std::isfinite(x) && x > 0 && x <= kMaxShapeSize_m; }
 
 std::string format(double x) {
   std::ostringstream out;
   out << x;
   return out.str();
 }
+
+std::string lengthRule() { return "in (0, " + format(kMaxShapeSize_m) + "] m"; }
 
 std::string formatVector(double x, double y, double z) {
   return format(x) + " " + format(y) + " " + format(z);
@@ -141,7 +165,7 @@ CollisionShape toShape(const std::filesystem::path& urdf, const std::string& lin
       const auto& box = static_cast<const urdf::Box&>(*collision.geometry);
       if (!positiveFinite(box.dim.x) || !positiveFinite(box.dim.y) || !positiveFinite(box.dim.z)) {
         fail(urdf, where + ": box size '" + formatVector(box.dim.x, box.dim.y, box.dim.z) +
-                       "' must be three positive finite lengths");
+                       "' must be three lengths " + lengthRule());
       }
       shape.kind = CollisionShape::Kind::kBox;
       shape.box_size_m = Vec3(box.dim.x, box.dim.y, box.dim.z);
@@ -151,7 +175,7 @@ CollisionShape toShape(const std::filesystem::path& urdf, const std::string& lin
       const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision.geometry);
       if (!positiveFinite(cylinder.radius) || !positiveFinite(cylinder.length)) {
         fail(urdf, where + ": cylinder radius " + format(cylinder.radius) + " and length " +
-                       format(cylinder.length) + " must be positive finite lengths");
+                       format(cylinder.length) + " must be lengths " + lengthRule());
       }
       shape.kind = CollisionShape::Kind::kCylinder;
       shape.radius_m = cylinder.radius;
@@ -161,8 +185,8 @@ CollisionShape toShape(const std::filesystem::path& urdf, const std::string& lin
     case urdf::Geometry::SPHERE: {
       const auto& sphere = static_cast<const urdf::Sphere&>(*collision.geometry);
       if (!positiveFinite(sphere.radius)) {
-        fail(urdf, where + ": sphere radius " + format(sphere.radius) +
-                       " must be a positive finite length");
+        fail(urdf, where + ": sphere radius " + format(sphere.radius) + " must be a length " +
+                       lengthRule());
       }
       shape.kind = CollisionShape::Kind::kSphere;
       shape.radius_m = sphere.radius;
@@ -200,6 +224,7 @@ RobotModel loadRobot(const ParamSet& robot_params) {
 RobotModel loadRobotUrdf(const std::filesystem::path& urdf) {
   const std::string text = readText(urdf);
   urdf::ModelInterfaceSharedPtr model;
+  requireXml(urdf, text);
   std::string parser_messages;
   {
     ParserLog log;

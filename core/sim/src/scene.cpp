@@ -302,15 +302,18 @@ RawMesh loadSceneData(const ParamSet& params, const SceneRules& rules, Scene& sc
     throw rules.fail(box_min.empty() ? "box_min_m" : "box_max_m", "[]",
                      "box_min_m and box_max_m must be given together");
   }
+  std::string builtins;
+  for (const std::string& name : builtinSceneNames())
+    builtins += (builtins.empty() ? "" : ", ") + std::string(kBuiltinPrefix) + name;
+  if (mesh_value.empty()) {
+    throw rules.fail("mesh", "''", "empty: name a mesh file or a builtin scene (" + builtins + ")");
+  }
   RawMesh raw;
   if (mesh_value.starts_with(kBuiltinPrefix)) {
     scene.name = mesh_value.substr(std::string(kBuiltinPrefix).size());
     std::optional<BuiltinScene> builtin = makeBuiltinScene(scene.name);
     if (!builtin) {
-      std::string known;
-      for (const std::string& name : builtinSceneNames())
-        known += (known.empty() ? "" : ", ") + name;
-      throw SceneError(rules.where() + ": unknown builtin scene (known: " + known + ")");
+      throw SceneError(rules.where() + ": unknown builtin scene (known: " + builtins + ")");
     }
     if (up_axis != "z") {
       throw rules.fail("up_axis", "'" + up_axis + "'",
@@ -333,7 +336,15 @@ RawMesh loadSceneData(const ParamSet& params, const SceneRules& rules, Scene& sc
     scene.box_W =
         Aabb{Vec3(box_min[0], box_min[1], box_min[2]), Vec3(box_max[0], box_max[1], box_max[2])};
   }
-  if (!start.empty()) scene.start = Pose4{Vec3(start[0], start[1], start[2]), start[3]};
+  if (!start.empty()) {
+    // A yaw beyond a turn is a unit slip (degrees), and one of 1e300 rad has
+    // no meaningful sine at all.
+    if (!(std::abs(start[3]) <= 2.0 * std::numbers::pi)) {
+      throw rules.fail("start", formatList(start),
+                       "the yaw (4th value) must be in [-2 pi, 2 pi] rad");
+    }
+    scene.start = Pose4{Vec3(start[0], start[1], start[2]), start[3]};
+  }
   return raw;
 }
 

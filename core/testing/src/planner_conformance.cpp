@@ -1,6 +1,7 @@
 // Conformance of Planner plugins: the contract in interfaces/planner.hpp, on a
 // GridMap double with known-free, unknown and occupied parts.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include "surfscout/sdk/interfaces/planner.hpp"
 #include "surfscout/sdk/lifecycle.hpp"
@@ -137,6 +138,31 @@ class FullyKnownMapEndsInDone : public PlannerSuite {
   }
 };
 
+/// Plans from one pose on one map hold the planner's memory steady: what a
+/// long mission's thousand replans would otherwise accumulate (a soak test
+/// in miniature; heap bytes in use, from glibc's allocator).
+class RepeatedPlansHoldTheirMemory : public PlannerSuite {
+ public:
+  using PlannerSuite::PlannerSuite;
+  void TestBody() override {
+    if (::mallinfo2().arena == 0)
+      GTEST_SKIP() << "no glibc heap statistics (a sanitizer's allocator)";
+    mapHalf();
+    auto planner = make(7);
+    constexpr int kWarmUp = 5;
+    constexpr int kPlans = 20;
+    // A planner may keep a log line or a statistic per plan, not a map or a tree.
+    constexpr double kAllowedBytesPerPlan = 16 * 1024;
+    for (int i = 0; i < kWarmUp; ++i) planner->plan(start_);
+    const double before = static_cast<double>(::mallinfo2().uordblks);
+    for (int i = 0; i < kPlans; ++i) planner->plan(start_);
+    const double growth = static_cast<double>(::mallinfo2().uordblks) - before;
+    EXPECT_LE(growth, kPlans * kAllowedBytesPerPlan)
+        << "the heap grew by " << growth / kPlans << " bytes per plan over " << kPlans
+        << " plans from one pose on an unchanging map";
+  }
+};
+
 template <class T>
 void add(const Registry& registry, const std::string& name, const char* test) {
   const std::string suite = "PlannerConformance/" + name;
@@ -151,6 +177,7 @@ void registerPlannerSuite(const Registry& registry, const PluginInfo& info) {
   add<PathsAreFreeInTheMap>(registry, info.name, "PathsAreFreeInTheMap");
   add<SameSeedSamePlan>(registry, info.name, "SameSeedSamePlan");
   add<FullyKnownMapEndsInDone>(registry, info.name, "FullyKnownMapEndsInDone");
+  add<RepeatedPlansHoldTheirMemory>(registry, info.name, "RepeatedPlansHoldTheirMemory");
 }
 
 }  // namespace surfscout::conformance

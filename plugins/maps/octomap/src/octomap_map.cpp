@@ -153,19 +153,26 @@ class OctomapMap final : public VolumetricMap {
     tree_.setOccupancyThres(threshold);
   }
 
+  // OcTreeKey holds 16 bits per axis, centred on the origin.
+  static constexpr double kKeyHalfRange = 32768;
+
   void setup(const Aabb& box_W) override {
     lifecycle_.requireNotSetUp("setup");
     OcTreeKey ignored;
+    // The box is the user's (scene.box_min_m/box_max_m): a scene error, exit 2.
     if (box_W.empty() || !tree_.coordToKeyChecked(toPoint(box_W.min), ignored) ||
         !tree_.coordToKeyChecked(toPoint(box_W.max), ignored)) {
-      throw std::invalid_argument("OctomapMap::setup(): box " + formatBox(box_W) +
-                                  " is empty or exceeds the octree's coordinate range");
+      throw SceneError("scene.box_min_m/box_max_m: the box " + formatBox(box_W) +
+                       " is empty or exceeds the octree's coordinate range (+-" +
+                       formatNumber(kKeyHalfRange * tree_.getResolution()) +
+                       " m at map.resolution_m " + formatNumber(tree_.getResolution()) + ")");
     }
     box_keys_ = centreKeyRange(tree_, box_W);
     if (box_keys_.empty()) {
-      throw std::invalid_argument("OctomapMap::setup(): box " + formatBox(box_W) +
-                                  " contains no cell centre at resolution " +
-                                  std::to_string(tree_.getResolution()) + " m");
+      throw SceneError("scene.box_min_m/box_max_m: the box " + formatBox(box_W) +
+                       " is thinner than one map cell (map.resolution_m " +
+                       formatNumber(tree_.getResolution()) +
+                       ") along some axis: it contains no cell centre");
     }
     box_W_ = box_W;
     lifecycle_.markSetUp();

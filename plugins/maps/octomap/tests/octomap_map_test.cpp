@@ -78,9 +78,9 @@ TEST_F(OctomapMapTest, OccupancyThresholdOutsideTheClampsIsRejectedWithContext) 
 }
 
 TEST_F(OctomapMapTest, BoxWithoutACellCentreIsRejected) {
-  EXPECT_THROW(create()->setup(Aabb{Vec3(0.01, 0.01, 0.01), Vec3(0.02, 0.02, 0.02)}),
-               std::invalid_argument);
-  EXPECT_THROW(create()->setup(Aabb{Vec3(1, 1, 1), Vec3(0, 2, 2)}), std::invalid_argument);
+  EXPECT_THROW(create()->setup(Aabb{Vec3(0.01, 0.01, 0.01), Vec3(0.02, 0.02, 0.02)}), SceneError);
+  EXPECT_THROW(create()->setup(Aabb{Vec3(1, 1, 1), Vec3(0, 2, 2)}), SceneError);
+  EXPECT_THROW(create()->setup(Aabb{Vec3(0, 0, 0), Vec3(1e6, 1, 1)}), SceneError);
 }
 
 TEST_F(OctomapMapTest, SavesAnOctomapBinaryFile) {

@@ -7,10 +7,13 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <vector>
 
+#include "surfscout/sdk/format.hpp"
 #include "surfscout/sdk/interfaces/surface_model.hpp"
 #include "surfscout/sdk/lifecycle.hpp"
+#include "surfscout/sdk/memory_budget.hpp"
 #include "surfscout/sdk/plugin_api.hpp"
 #include "surfscout/sdk/ply.hpp"
 #include "tsdf_volume.hpp"
@@ -79,10 +82,13 @@ Rgb confidenceColor(double confidence) {
 class TsdfSurfaceModel final : public SurfaceModel {
  public:
   explicit TsdfSurfaceModel(const ParamSet& params)
-      : config_(configFrom(params)), save_mesh_(params.getBool("save_mesh")) {}
+      : config_(configFrom(params)),
+        save_mesh_(params.getBool("save_mesh")),
+        owner_(params.owner) {}
 
   void setup(const Aabb& box_W) override {
     lifecycle_.requireNotSetUp("setup");
+    requireBandWithinBudget(box_W);
     volume_.emplace(config_, box_W);
     lifecycle_.markSetUp();
   }
@@ -124,6 +130,25 @@ class TsdfSurfaceModel final : public SurfaceModel {
   Lifecycle lifecycle_{"TsdfSurfaceModel"};
   TsdfConfig config_;
   bool save_mesh_;
+  std::string owner_;  // the config path of this model ("surface"), for messages
+  /// Blocks are allocated along the band around what the camera sees, not
+  /// for the box; the surface the band follows is estimated by the area of
+  /// the box's six faces (a structure filling its box has about that much),
+  /// and partial blocks by half as much again.
+  void requireBandWithinBudget(const Aabb& box_W) const {
+    constexpr double kPartialBlocks = 1.5;
+    const Vec3 size = box_W.size();
+    const double area_m2 = 2 * (size.x() * size.y() + size.y() * size.z() + size.z() * size.x());
+    const double band_m = config_.truncation_m + config_.truncation_behind_m;
+    const double voxels = area_m2 * band_m / std::pow(config_.voxel_size_m, 3);
+    requireWithinMemoryBudget(kPartialBlocks * sizeof(Voxel) * voxels,
+                              owner_ + ".voxel_size_m = " + formatNumber(config_.voxel_size_m),
+                              "a band of " + formatNumber(band_m) + " m (" + owner_ +
+                                  ".truncation_m + truncation_behind_m) along " +
+                                  formatNumber(area_m2) + " m^2 of surface, the box's faces",
+                              "use larger voxels or a thinner band, or set a larger budget");
+  }
+
   std::optional<TsdfVolume> volume_;  // built by setup(), which knows the box
 };
 

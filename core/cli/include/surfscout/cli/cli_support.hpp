@@ -62,13 +62,16 @@ inline void requireCleanLoad(const PluginHost& host) {
 /// its --set overrides and the --seed last, validated against the schema.
 inline LoadedConfig loadExperimentConfig(PluginHost& host, const std::string& file,
                                          const std::vector<std::string>& sets,
-                                         std::optional<long long> seed) {
-  host.loadDefaultPaths();
-  requireCleanLoad(host);
+                                         std::optional<long long> seed,
+                                         PluginLoading loading = PluginLoading::kLoad) {
+  if (loading == PluginLoading::kLoad) {
+    host.loadDefaultPaths();
+    requireCleanLoad(host);
+  }
   std::vector<Override> overrides;
   for (const auto& s : sets) overrides.push_back(parseOverride(s));
   if (seed) overrides.push_back({"seed", std::to_string(*seed)});
-  return loadConfig(file, overrides, experimentSchema(), host);
+  return loadConfig(file, overrides, experimentSchema(), host, loading);
 }
 
 /// CLI11 check: a whole number in [min, max], written in digits. CLI11's own

@@ -10,6 +10,7 @@
 // `seed_<n>.failed` for inspection and retried by the next attempt.
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,13 @@ bool isRunLeftover(const std::filesystem::path& dir);
 
 /// Where the run stands, from its folders alone.
 RunState inspectRun(const std::filesystem::path& out_dir, const SweepRun& run);
+
+/// Prints a warning to `err` for each final run folder without a readable,
+/// complete metrics.json (a run writes it last and atomically, so such a
+/// folder was changed by hand): what `sweep --aggregate` and `report` leave
+/// out, said instead of silently.
+void warnIncompleteRuns(const Sweep& sweep, const std::filesystem::path& out_dir,
+                        std::ostream& err);
 
 /// Deletes whatever an earlier attempt left (partial or failed folder, a final
 /// folder without valid metrics), creates the partial folder with run.json

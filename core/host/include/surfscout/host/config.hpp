@@ -5,6 +5,7 @@
 // column, YAML path, value and the violated rule.
 
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,13 +53,32 @@ Override parseOverride(const std::string& arg);
 struct LoadedConfig {
   std::filesystem::path file;
   ParamSet root;  // every key resolved, defaults filled in
+  /// With PluginLoading::kNone, the plugin sections left unchecked
+  /// ("planner 'sbe'"), their parameters unresolved; empty otherwise.
+  std::vector<std::string> unchecked_plugins;
+  /// Where each key given was written: "file:line:column", or the
+  /// "--set key=value" that set it. Keys left to their defaults are absent.
+  std::map<std::string, std::string> locations;
 };
 
+/// Where `path` (a dotted key, "scene.start") or its nearest given parent
+/// was written, for an error found after validation (a scene's start inside
+/// the structure); the config file's name when neither was written.
+std::string configLocation(const LoadedConfig& config, const std::string& path);
+
+/// Whether loading a config may load plugin libraries. A config's
+/// plugin_paths names libraries, and loading one runs its code: kNone checks
+/// everything but the plugin sections without loading anything, for a config
+/// that is not trusted (`surfscout validate --no-plugins`).
+enum class PluginLoading { kLoad, kNone };
+
 /// Reads `file`, applies `overrides`, loads the libraries named by
-/// `plugin_paths` into `host`, then validates the whole tree against `schema`.
+/// `plugin_paths` into `host` (kLoad), then validates the whole tree against
+/// `schema`.
 /// Throws ConfigError listing every problem found.
 LoadedConfig loadConfig(const std::filesystem::path& file, const std::vector<Override>& overrides,
-                        const ParamSpecs& schema, PluginHost& host);
+                        const ParamSpecs& schema, PluginHost& host,
+                        PluginLoading loading = PluginLoading::kLoad);
 
 /// Validates an in-memory YAML text (tests).
 LoadedConfig loadConfigText(const std::string& text, const std::string& source_name,

@@ -38,6 +38,10 @@ struct RunOutcome {
 RunOutcome runExperiment(const LoadedConfig& config, const PluginHost& host,
                          const RunOptions& options);
 
+/// What needs no plugin: the scene (mesh file, box, start; buildScene) and
+/// the robot (URDF; loadRobot). Returns the scene. Throws what those throw.
+Scene checkRefereeInputs(const LoadedConfig& config);
+
 /// What `surfscout validate` and a sweep check before anything runs:
 /// constructPlugins, then the scene (mesh file, box, start; buildScene) and
 /// the robot (URDF; loadRobot), and the ground truth's size against the

@@ -34,7 +34,9 @@ class VolumetricMap {
   static constexpr const char* kInterfaceName = "volumetric_map";
   virtual ~VolumetricMap() = default;
 
-  /// Fixes the mapped box; cells outside it stay unknown forever.
+  /// Fixes the mapped box; cells outside it stay unknown forever. Throws
+  /// SceneError for a box the map cannot hold (no cell centre inside it,
+  /// beyond the map's coordinate range): the box is the user's.
   virtual void setup(const Aabb& box_W) = 0;
   virtual double resolution() const = 0;
   /// Inserts one depth frame: rays clear free space up to their return (or up
