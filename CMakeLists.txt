@@ -14,6 +14,7 @@ option(SURFSCOUT_ASAN "Build with AddressSanitizer" OFF)
 option(SURFSCOUT_UBSAN "Build with UndefinedBehaviorSanitizer" OFF)
 option(SURFSCOUT_BUILD_TESTS "Build the tests" ON)
 option(SURFSCOUT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SURFSCOUT_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz)" OFF)
 
 include(GNUInstallDirs)
 # One layout for the build tree and the installation, so the plugin host finds
@@ -27,14 +28,25 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 # -Wrestrict is off: GCC 12 reports false positives inside libstdc++'s
-# std::string operator+ at -O3 (GCC bug 105329).
-set(SURFSCOUT_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-restrict)
+# std::string operator+ at -O3 (GCC bug 105329); clang has no such warning.
+set(SURFSCOUT_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND SURFSCOUT_WARNINGS -Wno-restrict)
+endif()
 set(SURFSCOUT_SANITIZE_FLAGS "")
 if(SURFSCOUT_ASAN)
   list(APPEND SURFSCOUT_SANITIZE_FLAGS -fsanitize=address -fno-omit-frame-pointer)
 endif()
 if(SURFSCOUT_UBSAN)
   list(APPEND SURFSCOUT_SANITIZE_FLAGS -fsanitize=undefined -fno-sanitize-recover=undefined)
+endif()
+if(SURFSCOUT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SURFSCOUT_FUZZ needs clang's libFuzzer: configure with CXX=clang++")
+  endif()
+  # Coverage instrumentation for the code the harnesses reach; the harnesses
+  # themselves link libFuzzer's main (tests/fuzz).
+  list(APPEND SURFSCOUT_SANITIZE_FLAGS -fsanitize=fuzzer-no-link)
 endif()
 if(SURFSCOUT_SANITIZE_FLAGS)
   add_compile_options(${SURFSCOUT_SANITIZE_FLAGS})
@@ -70,6 +82,9 @@ add_subdirectory(core)
 add_subdirectory(plugins)
 if(SURFSCOUT_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SURFSCOUT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(SurfscoutPackage)

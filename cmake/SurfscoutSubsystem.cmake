@@ -23,6 +23,10 @@ function(surfscout_add_subsystem name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   if(ARG_EXPORT)
+    # A sanitized SDK needs sanitized plugins (the sanitizer's runtime must
+    # come first): the flags go to whatever links the installed package.
+    target_compile_options(${target} INTERFACE "$<INSTALL_INTERFACE:${SURFSCOUT_SANITIZE_FLAGS}>")
+    target_link_options(${target} INTERFACE "$<INSTALL_INTERFACE:${SURFSCOUT_SANITIZE_FLAGS}>")
     install(TARGETS ${target} EXPORT surfscoutTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
     install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/surfscout
             DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -52,9 +52,10 @@ void validate(const EvalOptions& options) {
   if (!std::isfinite(options.scale) || options.scale < *scale.min || options.scale > *scale.max) {
     throw InputError("--scale = " + formatNumber(options.scale) + ": " + scale.rule());
   }
-  // The run's own rule for the same quantity (a huge passage overflows the voxel count).
-  const ParamSpec& passage =
-      *experimentSchema().find("run")->section->find("ground_truth_min_passage_m");
+  // The run's own rule for the same quantity (a huge passage overflows the
+  // voxel count). The schema is held: `passage` refers into it.
+  const ParamSpecs schema = experimentSchema();
+  const ParamSpec& passage = *schema.find("run")->section->find("ground_truth_min_passage_m");
   if (!(options.min_passage_m >= *passage.min && options.min_passage_m <= *passage.max)) {
     throw InputError("--min-passage = " + formatNumber(options.min_passage_m) + ": " +
                      passage.rule());

@@ -21,6 +21,7 @@
 #include "surfscout/host/config.hpp"
 #include "surfscout/host/plugin_host.hpp"
 #include "surfscout/sdk/interfaces/surface_model.hpp"
+#include "surfscout/sdk/memory_budget.hpp"
 #include "surfscout/sdk/ply.hpp"
 
 namespace surfscout {
@@ -290,6 +291,21 @@ TEST_F(TsdfTest, OneAndTwoThreadsGiveIdenticalOutput) {
     ASSERT_EQ(a[i].normal_W, b[i].normal_W) << "point " << i;
     ASSERT_EQ(a[i].confidence, b[i].confidence) << "point " << i;
   }
+}
+
+// Voxels of a millimetre inside the documented range would fill the memory
+// as the camera sweeps the structure: refused at setup, naming the key.
+TEST_F(TsdfTest, ABandBeyondTheMemoryBudgetIsRefusedAtSetup) {
+  auto model =
+      create({{"voxel_size_m", 0.001}, {"truncation_m", 0.004}, {"truncation_behind_m", 0.002}});
+  try {
+    model->setup(Aabb{Vec3(-50, -50, 0), Vec3(50, 50, 20)});
+    FAIL() << "expected MemoryBudgetError";
+  } catch (const MemoryBudgetError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(".voxel_size_m = 0.001 would need about"));
+    EXPECT_THAT(e.what(), HasSubstr("more than the memory budget"));
+  }
+  EXPECT_NO_THROW(createSetUp());  // the defaults on the test's box
 }
 
 TEST_F(TsdfTest, TruncationBelowTwoVoxelsIsRejectedWithContext) {
