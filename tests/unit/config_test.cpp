@@ -269,6 +269,17 @@ TEST_F(ConfigTest, AHugeValueIsEchoedAbbreviated) {
   EXPECT_LT(set.format().size(), 500u);
 }
 
+// yaml-cpp 0.7's LoadAll loops for ever on a token it cannot place (found by
+// tests/fuzz/config_fuzzer): a syntax error at that token instead.
+TEST_F(ConfigTest, ATokenTheYamlParserCannotPlaceIsASyntaxErrorNotAHang) {
+  for (const auto& [text, line] :
+       {std::pair{"\n,\n    ", 2}, std::pair{"# c\nscene:n:\n  ,max_time_s: 1800\n", 3}}) {
+    const auto d = only(text);
+    EXPECT_THAT(d.rule, HasSubstr("YAML syntax error")) << text;
+    EXPECT_EQ(d.line, line) << text;
+  }
+}
+
 TEST_F(ConfigTest, AnEmptyOrCommentsOnlyConfigIsRefused) {
   for (const char* text : {"", "# nothing here\n", "{}\n", "---\n"}) {
     const auto d = only(text);

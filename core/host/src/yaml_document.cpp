@@ -1,7 +1,12 @@
 #include "surfscout/host/yaml_document.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <fstream>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -50,28 +55,94 @@ void reportDuplicateKeys(const YAML::Node& node, const std::string& path, const 
   }
 }
 
+/// Where the parser stopped making progress: yaml-cpp 0.7 (Debian 12) yields
+/// an empty document at a token it cannot place, again and again, so that
+/// YAML::LoadAll never returns and fills the memory (yaml-cpp PR #1319; found
+/// by tests/fuzz).
+struct StuckParser {
+  YAML::Mark mark;
+};
+
+/// Counts a document's events and keeps the first one's place.
+class DocumentProbe final : public YAML::EventHandler {
+ public:
+  bool empty() const { return events_ == 0 || (events_ == 1 && only_null_); }
+  const YAML::Mark& first() const { return first_; }
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { note(mark, true); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { note(mark, false); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    note(mark, false);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    note(mark, false);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    note(mark, false);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void note(const YAML::Mark& mark, bool is_null) {
+    if (events_++ == 0) first_ = mark;
+    only_null_ = only_null_ && is_null;
+  }
+  int events_ = 0;
+  bool only_null_ = true;
+  YAML::Mark first_ = YAML::Mark::null_mark();
+};
+
+/// The place of a second document with content, if any (a trailing '---' or
+/// '...' adds an empty one, which does not count). Throws StuckParser where
+/// the parser yields empty documents without moving on, and what yaml-cpp
+/// throws for a syntax error.
+std::optional<YAML::Mark> secondDocument(const std::string& text) {
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  bool first = true;
+  std::optional<int> last_empty_pos;
+  // Every document takes at least one byte, so more than this is no progress.
+  for (std::size_t round = 0; round <= text.size() + 1; ++round) {
+    DocumentProbe probe;
+    if (!parser.HandleNextDocument(probe)) return std::nullopt;
+    if (probe.empty()) {
+      if (last_empty_pos && *last_empty_pos == probe.first().pos) throw StuckParser{probe.first()};
+      last_empty_pos = probe.first().pos;
+      continue;
+    }
+    last_empty_pos.reset();
+    if (!first) return probe.first();
+    first = false;
+  }
+  throw StuckParser{YAML::Mark::null_mark()};
+}
+
 }  // namespace
 
 YAML::Node parseYamlDocument(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> documents;
+  const auto syntaxError = [&](const YAML::Mark& mark, const std::string& rule) {
+    return ConfigError({Diagnostic{source, mark.line + 1, mark.column + 1, "", "", rule}});
+  };
   try {
-    documents = YAML::LoadAll(text);
+    if (const auto second = secondDocument(text)) {
+      throw syntaxError(*second, "a second YAML document ('---'): the file must hold one");
+    }
+    YAML::Node root = YAML::Load(text);
+    std::vector<Diagnostic> duplicates;
+    reportDuplicateKeys(root, "", source, duplicates);
+    if (!duplicates.empty()) throw ConfigError(std::move(duplicates));
+    return root;
+  } catch (const StuckParser& e) {
+    throw syntaxError(e.mark, "YAML syntax error: unexpected text here");
   } catch (const YAML::ParserException& e) {
-    throw ConfigError({Diagnostic{source, e.mark.line + 1, e.mark.column + 1, "", "",
-                                  "YAML syntax error: " + e.msg}});
+    throw syntaxError(e.mark, "YAML syntax error: " + e.msg);
   }
-  // A trailing '---' (or '...') adds an empty document; only content counts.
-  while (documents.size() > 1 && documents.back().IsNull()) documents.pop_back();
-  if (documents.size() > 1) {
-    const YAML::Mark mark = documents[1].Mark();
-    throw ConfigError({Diagnostic{source, mark.line + 1, mark.column + 1, "", "",
-                                  "a second YAML document ('---'): the file must hold one"}});
-  }
-  if (documents.empty()) return YAML::Node();
-  std::vector<Diagnostic> duplicates;
-  reportDuplicateKeys(documents.front(), "", source, duplicates);
-  if (!duplicates.empty()) throw ConfigError(std::move(duplicates));
-  return documents.front();
 }
 
 }  // namespace surfscout
