@@ -270,7 +270,7 @@ PY
         head -n 1 "$work/list"
       elif [ ! -d "$src/../shared/scenes" ] &&
            ! grep -v -e "^[0-9]* config errors\?:$" \
-                     -e "scene.mesh = '.*/shared/scenes/.*': file does not exist$" "$work/list" | grep -q .; then
+                     -e "scene.mesh = '.*/shared/scenes/.*': file does not exist\( with .*\)\?$" "$work/list" | grep -q .; then
         echo "$f: validated except its scenes: ../shared/scenes is absent"
         continue
       else

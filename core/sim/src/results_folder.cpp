@@ -256,11 +256,26 @@ void ResultsFolder::swapWith(const fs::path& staging) {
   // Locked before it takes the folder's name, so that a run starting after
   // the swap finds the new folder taken until this one ends.
   locks_.emplace_back(staging, "is being written by another run");
-  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {
+  std::error_code error;
+  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(staging, error);  // now the earlier result
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS && errno != EOPNOTSUPP) {
     throw FileWriteError(quoted(dir_) + ": cannot swap the new result in: " + std::strerror(errno));
   }
-  std::error_code error;
-  fs::remove_all(staging, error);  // now the earlier result
+  // A file system without the exchange (NFS): the earlier result steps aside
+  // under a staging name first, so that a kill between the two renames still
+  // leaves it whole (removed only by the next run into this folder).
+  const fs::path aside = makeStaging((dir_.parent_path() / siblingStagingPrefix(dir_)).string());
+  renameOrThrow(dir_, aside);
+  try {
+    renameOrThrow(staging, dir_);
+  } catch (...) {
+    renameOrThrow(aside, dir_);
+    throw;
+  }
+  fs::remove_all(aside, error);
 }
 
 void writeRunFiles(const fs::path& dir, const RunResults& results) {

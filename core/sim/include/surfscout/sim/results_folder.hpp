@@ -13,8 +13,9 @@
 //     fails at its start instead of replacing the first one's result.
 //   - Every file is first written into a new staging folder and the result
 //     then takes the folder's place in one rename (renameat2 with
-//     RENAME_EXCHANGE) when an earlier complete result is there; so a run
-//     killed at any moment leaves the old result or the new one, whole.
+//     RENAME_EXCHANGE; two renames where the file system lacks it, NFS) when
+//     an earlier complete result is there; so a run killed at any moment
+//     leaves the old result or the new one, whole.
 //     A folder without a complete result (new, or a sweep's partial folder
 //     holding the sweep's run.json and console.txt) gets the files moved in,
 //     metrics.json (the mark of a complete result) last.
