@@ -199,6 +199,11 @@ TEST_F(RobotTest, MalformedOrNonPositiveSizesAreRejected) {
 TEST_F(RobotTest, WhatIsNotPlainXmlIsNamedAsSuch) {
   EXPECT_THAT(errorOf(write("robot: {name: r}\n")), HasSubstr("not an XML file"));
   EXPECT_THAT(errorOf(write("")), HasSubstr("not an XML file"));
+  // TinyXML reads past the end of a text that stops inside a UTF-8 sequence.
+  EXPECT_THAT(errorOf(write("<robot name=\"r\"><joint type=\"fi\xe6\xe6\xe6")),
+              HasSubstr("not UTF-8 text: an invalid byte sequence at byte 31"));
+  EXPECT_THAT(errorOf(write("<robot name=\"caf\xc3\xa9\"/>")), HasSubstr("No link elements"));
+  EXPECT_THAT(errorOf(write("<robot name=\"r\xc0\xaf\"/>")), HasSubstr("not UTF-8 text"));
   EXPECT_THAT(errorOf(write("<?xml version=\"1.0\"?>\n<!DOCTYPE r [<!ENTITY a \"aaaa\">"
                             "<!ENTITY b \"&a;&a;&a;&a;\">]>\n<robot name=\"&b;\"/>")),
               HasSubstr("document type declaration"));

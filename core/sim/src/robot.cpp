@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -116,11 +117,52 @@ std::map<std::string, int> countCollisionElements(const std::string& text) {
   return counts;
 }
 
+/// The offset of the first byte that does not start or continue a well-formed
+/// UTF-8 sequence (RFC 3629: no overlong forms, no surrogates, at most
+/// U+10FFFF), or nullopt.
+std::optional<std::size_t> firstInvalidUtf8(const std::string& text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char lead = byte(i);
+    std::size_t length = 0;
+    unsigned char low = 0x80;
+    unsigned char high = 0xBF;  // the range of the byte after the lead
+    if (lead < 0x80) {
+      length = 1;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      length = 2;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      length = 3;
+      if (lead == 0xE0) low = 0xA0;
+      if (lead == 0xED) high = 0x9F;
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      length = 4;
+      if (lead == 0xF0) low = 0x90;
+      if (lead == 0xF4) high = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + length > text.size()) return i;
+    for (std::size_t k = 1; k < length; ++k) {
+      const unsigned char next = byte(i + k);
+      if (next < (k == 1 ? low : 0x80) || next > (k == 1 ? high : 0xBF)) return i;
+    }
+    i += length;
+  }
+  return std::nullopt;
+}
+
 /// What urdfdom would report obscurely ("Error document empty.", "Could not
 /// find the 'robot' element"), said plainly: not XML at all, or a document
 /// type declaration, whose entities TinyXML does not expand (and which an
 /// "entity bomb" uses).
 void requireXml(const std::filesystem::path& urdf, const std::string& text) {
+  // TinyXML 2.6 steps over a UTF-8 sequence by its lead byte's length, past
+  // the end of a text that stops inside one (a heap overflow found by
+  // tests/fuzz/urdf_fuzzer): only whole UTF-8 reaches it.
+  if (const auto at = firstInvalidUtf8(text)) {
+    fail(urdf, "not UTF-8 text: an invalid byte sequence at byte " + std::to_string(*at));
+  }
   if (text.find("<!DOCTYPE") != std::string::npos || text.find("<!ENTITY") != std::string::npos) {
     fail(urdf,
          "holds a document type declaration (<!DOCTYPE or <!ENTITY): a URDF may not declare "
