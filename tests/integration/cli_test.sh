@@ -310,7 +310,7 @@ PY
     check "the sweep's plan would need about .*(200000 runs" \
       env SURFSCOUT_MEMORY_BUDGET_MB=64 "$bin" sweep "$work/many.yaml" --dry-run --out "$work/s"
     printf 'TYPE: TSP\nDIMENSION: 20000\nEDGE_WEIGHT_TYPE: EUC_2D\n' > "$work/big.tsp"
-    check "big.tsp:2: DIMENSION 20000 would need about 8.94 GiB" \
+    check "big.tsp:2: DIMENSION 20000 would need about 5.96 GiB" \
       env SURFSCOUT_MEMORY_BUDGET_MB=1000 "$bin" tour "$work/big.tsp"
     check "SURFSCOUT_MEMORY_BUDGET_MB = 'lots': expected a positive whole number" \
       env SURFSCOUT_MEMORY_BUDGET_MB=lots "$bin" validate "$src/configs/quick_rh_nbv.yaml"
@@ -329,6 +329,14 @@ PY
     printf 'scene: {mesh: builtin:quick}\nrobot:\n  urdf: %s\n' "$work/bad.urdf" > "$work/robot.yaml"
     check "$work/robot.yaml:3:9: robot URDF $work/bad.urdf: not an XML file" "$bin" validate "$work/robot.yaml"
     check "the config holds no keys" "$bin" validate /dev/null
+    # Names the system refuses (too long) are bad input wherever they are met,
+    # not an internal error from a path query.
+    long=$(printf 'n%.0s' $(seq 300))
+    check "not a folder (File name too long)" "$bin" report "$work/$long"
+    printf 'name: s\nconfig: %s.yaml\nscenes: [quick]\nplanners: [rh_nbv]\nseeds: [1]\n' "$long" > "$work/long.yaml"
+    check "long.yaml:2:9: config = .*: no config file .*File name too long" \
+      "$bin" sweep "$work/long.yaml" --dry-run --out "$work/s"
+    check "cannot load plugin" "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set "plugin_paths=[$work/$long]"
     ;;
   *)
     fail "unknown case $case_name"

@@ -283,6 +283,18 @@ TEST_F(PlyTest, MalformedFilesAreRejectedNamingFileAndRule) {
   EXPECT_THAT(readError("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\n"
                         "property float x\nproperty float y\nproperty float z\nend_header\n"),
               HasSubstr("declares 4000000000000 vertex rows"));
+  EXPECT_THAT(readError("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty "
+                        "float y\nproperty float z\nend_header\v0 0 0"),
+              HasSubstr("bad.ply:7: unexpected text after 'end_header'"));
+  EXPECT_THAT(readError("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty "
+                        "float y\nproperty float z\nend_header"),
+              HasSubstr("declares 1 vertex rows"));
+  // An ASCII list length is a number of any size (found by fuzzing: it was
+  // cast to an integer it did not fit).
+  EXPECT_THAT(readError("ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int "
+                        "vertex_indices\nelement vertex 1\nproperty float x\nproperty float y\n"
+                        "property float z\nend_header\n1e21 0 1 2\n0 0 0\n"),
+              HasSubstr("list length 1e+21 of face 0 is more than the 13 bytes left in the file"));
 
   try {
     readSurfacePly(dir_ / "absent.ply");

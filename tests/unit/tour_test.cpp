@@ -249,9 +249,9 @@ TEST_F(TsplibReader, Euc2dRoundsToTheNearestInteger) {
   ASSERT_EQ(instance.problem.num_nodes, 4);
   EXPECT_TRUE(instance.problem.closed);
   EXPECT_TRUE(instance.problem.clusters.empty());
-  EXPECT_EQ(instance.matrix[0][1], 1.0);  // sqrt(2) = 1.41
-  EXPECT_EQ(instance.matrix[0][2], 2.0);  // 2.12
-  EXPECT_EQ(instance.matrix[0][3], 3.0);  // 2.5 rounds up
+  EXPECT_EQ(instance.problem.cost(0, 1), 1.0);  // sqrt(2) = 1.41
+  EXPECT_EQ(instance.problem.cost(0, 2), 2.0);  // 2.12
+  EXPECT_EQ(instance.problem.cost(0, 3), 3.0);  // 2.5 rounds up
   EXPECT_EQ(instance.problem.cost(3, 0), 3.0);
   EXPECT_FALSE(instance.reported_optimum);
 }
@@ -273,8 +273,7 @@ TEST_P(TsplibMatrixFormats, ReadsTheSymmetricMatrix) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       const double expected = i == j ? 0 : 10 * (i + 1) + 10 * (j + 1);
-      EXPECT_EQ(instance.matrix[i][j], expected) << GetParam().format << " " << i << "," << j;
-      EXPECT_EQ(instance.problem.cost(i, j), expected);
+      EXPECT_EQ(instance.problem.cost(i, j), expected) << GetParam().format << " " << i << "," << j;
     }
   }
 }
@@ -357,7 +356,7 @@ TEST_F(TsplibReader, ReadsThePublishedVariantsOfTheFormat) {
       const auto path = write("variant.gtsp", "NAME: 4x\n" + type + "\nCOMMENT: x\n" + body + end);
       const TsplibInstance instance = readTsplib(path);
       EXPECT_EQ(instance.problem.clusters.size(), 2u) << type;
-      EXPECT_EQ(instance.matrix[0][3], 6.0) << type;
+      EXPECT_EQ(instance.problem.cost(0, 3), 6.0) << type;
     }
   }
   EXPECT_THAT(
@@ -368,10 +367,10 @@ TEST_F(TsplibReader, ReadsThePublishedVariantsOfTheFormat) {
 }
 
 TEST_F(TsplibReader, AnInstanceOverTheMemoryBudgetIsRefusedAtItsDimension) {
-  ::setenv(kMemoryBudgetVariable, "1", 1);  // 1 MiB: 3 x 300^2 doubles are 2 MiB
+  ::setenv(kMemoryBudgetVariable, "1", 1);  // 1 MiB: 2 x 300^2 doubles are 1.4 MiB
   const std::string message = error("TYPE: TSP\nDIMENSION: 300\n");
   ::unsetenv(kMemoryBudgetVariable);
-  EXPECT_THAT(message, HasSubstr("bad.tsp:2: DIMENSION 300 would need about 2.06 MiB"));
+  EXPECT_THAT(message, HasSubstr("bad.tsp:2: DIMENSION 300 would need about 1.37 MiB"));
   EXPECT_THAT(message, HasSubstr("more than the memory budget of 1 MiB"));
 }
 
@@ -407,7 +406,7 @@ TEST(GtspLib, Reads39rat195) {
   ASSERT_TRUE(instance.reported_optimum);
   EXPECT_EQ(*instance.reported_optimum, 854.0);
   // Nodes 1 (3, 12) and 2 (17, 12): 14 exactly.
-  EXPECT_EQ(instance.matrix[0][1], 14.0);
+  EXPECT_EQ(instance.problem.cost(0, 1), 14.0);
 }
 
 TEST(GtspLib, Reads107si535) {
@@ -420,10 +419,11 @@ TEST(GtspLib, Reads107si535) {
   ASSERT_TRUE(instance.reported_optimum);
   EXPECT_EQ(*instance.reported_optimum, 13502.0);
   // The first row of the upper triangle: 0 280 305 ...
-  EXPECT_EQ(instance.matrix[0][1], 280.0);
-  EXPECT_EQ(instance.matrix[2][0], 305.0);
+  EXPECT_EQ(instance.problem.cost(0, 1), 280.0);
+  EXPECT_EQ(instance.problem.cost(2, 0), 305.0);
   for (int i = 0; i < 535; i += 17) {
-    for (int j = 0; j < 535; j += 13) EXPECT_EQ(instance.matrix[i][j], instance.matrix[j][i]);
+    for (int j = 0; j < 535; j += 13)
+      EXPECT_EQ(instance.problem.cost(i, j), instance.problem.cost(j, i));
   }
 }
 

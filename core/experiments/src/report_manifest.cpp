@@ -302,7 +302,10 @@ json describeSweep(const fs::path& root) {
 }  // namespace
 
 std::string reportManifestJson(const fs::path& dir, std::size_t max_viewer_points) {
-  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a folder");
+  std::error_code error;
+  if (!fs::is_directory(dir, error)) {
+    throw InputError(dir.string() + ": not a folder" + (error ? " (" + error.message() + ")" : ""));
+  }
   fs::path root = fs::absolute(dir).lexically_normal();
   if (root.filename().empty()) root = root.parent_path();  // "DIR/" names DIR too
   json out{{"root", root.string()},

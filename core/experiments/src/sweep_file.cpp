@@ -441,10 +441,15 @@ class SweepParser {
             substitute(substitute(*pattern, "{scene}", scene.name), "{planner}", planner.name));
         if (file.is_relative()) file = base_dir_ / file;
         file = file.lexically_normal();
-        if (!fs::is_regular_file(file)) {
-          report(node, "config", *pattern,
-                 "no config file " + file.string() + " (scene " + scene.name + ", planner " +
-                     planner.name + ")");
+        std::error_code error;
+        if (!fs::is_regular_file(file, error)) {
+          report(
+              node, "config", *pattern,
+              "no config file " + file.string() + " (scene " + scene.name + ", planner " +
+                  planner.name +
+                  (error && error != std::errc::no_such_file_or_directory ? "; " + error.message()
+                                                                          : "") +
+                  ")");
           continue;
         }
         out[{scene.name, planner.name}] = file;

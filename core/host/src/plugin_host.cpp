@@ -81,9 +81,11 @@ void PluginHost::loadDirectory(const std::filesystem::path& dir) {
   std::vector<std::string> skipped;  // shared objects the lib*.so rule leaves out
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const auto name = entry.path().filename().string();
-    if (entry.is_regular_file() && name.starts_with("lib") && entry.path().extension() == ".so") {
+    std::error_code unreadable;  // an entry that cannot be stat'ed is no library
+    const bool regular = entry.is_regular_file(unreadable);
+    if (regular && name.starts_with("lib") && entry.path().extension() == ".so") {
       libraries.push_back(entry.path());
-    } else if (entry.is_regular_file() &&
+    } else if (regular &&
                (entry.path().extension() == ".so" || name.find(".so.") != std::string::npos)) {
       skipped.push_back(name);
     }

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "surfscout/sdk/files.hpp"
+#include "surfscout/sdk/format.hpp"
 #include "surfscout/sdk/memory_budget.hpp"
 
 namespace surfscout {
@@ -191,6 +192,13 @@ std::vector<std::string> words(const std::string& line) {
 }
 
 /// Parses the header; leaves `in` at the first data byte.
+/// Where the data starts once readHeader has read `in` up to it, in a text of
+/// `size` bytes (an end_header with no line end leaves `in` at its end).
+std::size_t dataStart(std::istream& in, std::size_t size) {
+  const std::streamoff at = in.tellg();
+  return at < 0 ? size : static_cast<std::size_t>(at);
+}
+
 Header readHeader(const std::filesystem::path& file, std::istream& in) {
   const auto fail = [&](int line_number, const std::string& rule) {
     return PlyError(file.string() + ":" + std::to_string(line_number) + ": " + rule);
@@ -208,7 +216,10 @@ Header readHeader(const std::filesystem::path& file, std::istream& in) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::vector<std::string> w = words(line);
     if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
-    if (w[0] == "end_header") break;
+    if (w[0] == "end_header") {
+      if (w.size() != 1) throw fail(line_number, "unexpected text after 'end_header'");
+      break;
+    }
     if (w[0] == "format") {
       if (w.size() != 3 || w[2] != "1.0") {
         throw fail(line_number, "'" + line + "': expected 'format <type> 1.0'");
@@ -333,7 +344,7 @@ std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
   }
   std::istringstream in(bytes);
   const Header header = readHeader(file, in);
-  const auto data_start = static_cast<std::size_t>(in.tellg());
+  const std::size_t data_start = dataStart(in, bytes.size());
   requireCountsFit(file, header, bytes.size() - data_start);
   DataReader reader(file, header.format, bytes.substr(data_start));
   bytes = std::string();
@@ -364,6 +375,13 @@ std::vector<SurfacePoint> readSurfacePly(const std::filesystem::path& file) {
           if (!(n >= 0 && n == std::floor(n))) {
             throw PlyError(file.string() + ": list length " + std::to_string(n) + " of " +
                            element.name + " " + std::to_string(row) + " is not a count");
+          }
+          // Every entry takes at least a byte (ASCII counts are not held to
+          // their declared type's range, so this is the bound).
+          if (n > static_cast<double>(reader.remainingBytes())) {
+            throw PlyError(file.string() + ": list length " + formatNumber(n) + " of " +
+                           element.name + " " + std::to_string(row) + " is more than the " +
+                           std::to_string(reader.remainingBytes()) + " bytes left in the file");
           }
           for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
             reader.read(property.type, element, row);
@@ -410,7 +428,8 @@ void checkPlyCounts(const std::filesystem::path& file) {
   std::error_code error;
   const auto size = std::filesystem::file_size(file, error);
   if (error) throw PlyError(file.string() + ": cannot be sized: " + error.message());
-  requireCountsFit(file, header, size - static_cast<std::size_t>(header_in.tellg()));
+  requireCountsFit(file, header,
+                   size - std::min<std::size_t>(size, dataStart(header_in, head.size())));
 }
 
 void writeMeshPly(const std::filesystem::path& file, const TriangleMesh& mesh,

@@ -101,12 +101,12 @@ class TsplibParser {
       }
     } else if (key == "DIMENSION") {
       dimension_ = positive(value, key, line);
-      // The parser and the solvers hold the distances three times over.
+      // An explicit instance is held as read, and a solver caches its costs.
       const double n = dimension_;
       requireWithinMemoryBudget(
-          3 * sizeof(double) * n * n,
+          2 * sizeof(double) * n * n,
           file_.string() + ":" + std::to_string(line) + ": DIMENSION " + value,
-          "three " + value + " x " + value + " matrices of doubles",
+          "two " + value + " x " + value + " matrices of doubles (the file's, a solver's)",
           "use a smaller instance or set a larger budget");
     } else if (key == "GTSP_SETS") {
       num_sets_ = positive(value, key, line);
@@ -312,37 +312,34 @@ class TsplibParser {
     const int n = dimension_;
     if (weight_type_ == "EUC_2D") {
       if (coords_.empty()) fail(end, "no NODE_COORD_SECTION (EDGE_WEIGHT_TYPE EUC_2D needs one)");
-      weights_.assign(static_cast<std::size_t>(n) * n, 0.0);
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          const double dx = coords_[2 * i] - coords_[2 * j];
-          const double dy = coords_[2 * i + 1] - coords_[2 * j + 1];
-          // TSPLIB's nint: (int)(d + 0.5).
-          weights_[static_cast<std::size_t>(i) * n + j] = std::floor(std::hypot(dx, dy) + 0.5);
-        }
-      }
     } else if (weights_.empty()) {
       fail(end, "no EDGE_WEIGHT_SECTION (EDGE_WEIGHT_TYPE EXPLICIT needs one)");
     }
     if (type_ != "TSP" && num_sets_ == 0) fail(end, "TYPE " + type_ + " without GTSP_SETS");
     if (num_sets_ > 0 && sets_.empty()) fail(end, "GTSP_SETS without a GTSP_SET_SECTION");
-    requireSymmetric(n, end);
 
     TsplibInstance instance;
     instance.name = name_;
-    auto weights = std::make_shared<const std::vector<double>>(weights_);
     instance.problem.num_nodes = n;
-    instance.problem.cost = [weights, n](int i, int j) {
-      return (*weights)[static_cast<std::size_t>(i) * n + j];
-    };
+    if (weight_type_ == "EUC_2D") {
+      // Computed when asked (TSPLIB's nint): n^2 weights would cost what the
+      // solvers' own caches already hold.
+      auto coords = std::make_shared<const std::vector<double>>(std::move(coords_));
+      instance.problem.cost = [coords](int i, int j) {
+        const double dx = (*coords)[2 * i] - (*coords)[2 * j];
+        const double dy = (*coords)[2 * i + 1] - (*coords)[2 * j + 1];
+        return std::floor(std::sqrt(dx * dx + dy * dy) + 0.5);  // TSPLIB 95's own formula
+      };
+    } else {
+      requireSymmetric(n, end);
+      auto weights = std::make_shared<const std::vector<double>>(std::move(weights_));
+      instance.problem.cost = [weights, n](int i, int j) {
+        return (*weights)[static_cast<std::size_t>(i) * n + j];
+      };
+    }
     instance.problem.clusters = sets_;
     instance.problem.closed = true;
     if (auto error = checkProblem(instance.problem, 1, "set")) fail(sets_line_, *error);
-    instance.matrix.assign(n, std::vector<double>(n));
-    for (int i = 0; i < n; ++i) {
-      std::copy_n(weights_.begin() + static_cast<std::ptrdiff_t>(i) * n, n,
-                  instance.matrix[i].begin());
-    }
     instance.reported_optimum = optimum_;
     if (!optimum_) {
       const auto it = reportedOptima().find(name_);

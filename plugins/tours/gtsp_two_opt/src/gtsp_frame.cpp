@@ -56,6 +56,7 @@ Frame::Frame(const TourProblem& problem, std::vector<double> weights)
   lo_ = static_cast<int>(prefix.size());
   hi_ = static_cast<int>(slots_.size() - suffix.size()) - 1;
 
+  if (problem.clusters.empty()) return;
   const std::size_t tokens = candidates_.size();
   gap_.assign(tokens * tokens, kInf);
   for (std::size_t a = 0; a < tokens; ++a) {

@@ -27,7 +27,8 @@ class Frame {
   double cost(int a, int b) const { return w_[static_cast<std::size_t>(a) * (n_ + 1) + b]; }
   /// The cheapest edge from a candidate of token a to one of token b.
   double gap(int a, int b) const {
-    return gap_[static_cast<std::size_t>(a) * candidates_.size() + b];
+    const std::vector<double>& table = gap_.empty() ? w_ : gap_;
+    return table[static_cast<std::size_t>(a) * candidates_.size() + b];
   }
   const std::vector<int>& candidates(int token) const { return candidates_[token]; }
   int lo() const { return lo_; }
@@ -43,7 +44,9 @@ class Frame {
   int n_;
   std::vector<double> w_;  // (n + 1)^2; the dummy's row and column are 0
   std::vector<std::vector<int>> candidates_;
-  std::vector<double> gap_;  // token x token
+  // token x token; empty for a TSP, whose tokens are its nodes and whose gaps
+  // are therefore w_ itself (a second n^2 matrix would double the memory).
+  std::vector<double> gap_;
   std::vector<int> slots_;
   int lo_ = 0;
   int hi_ = 0;

@@ -21,11 +21,11 @@ class TsplibError : public InputError {
 /// A TSPLIB (TYPE TSP) or GTSP-LIB (TYPE GTSP) instance. Tours are closed.
 struct TsplibInstance {
   std::string name;
-  /// problem.cost reads its own shared copy of the weights, so the instance can
-  /// be copied or destroyed while copies of `problem` live on.
+  /// problem.cost(i, j) is the weight between 0-based nodes i and j. It reads
+  /// its own shared copy of the file's weights (EXPLICIT) or coordinates
+  /// (EUC_2D), so the instance can be copied or destroyed while copies of
+  /// `problem` live on.
   TourProblem problem;
-  /// matrix[i][j]: weight between 0-based nodes i and j.
-  std::vector<std::vector<double>> matrix;
   /// The OPTIMUM or BEST_KNOWN header value; otherwise the optimum reported in
   /// the literature for the GTSP-LIB instances in ../shared/gtsplib (by NAME).
   std::optional<double> reported_optimum;
