@@ -137,6 +137,28 @@ print(f"quick: {m['completion_time_s']:.0f} s simulated, {m['path_length_m']:.1f
       f"{100*m['explored_free_fraction']:.1f} % explored, wall {m['wall_time_s']:.1f} s")
 PY
     grep -q "^seed: 4" "$work/a/config.resolved.yaml" || fail "resolved config lacks the seed"
+    # The coverage curve's points before the last use a subset of the ground
+    # truth; the flight and the final figures do not depend on it.
+    for r in c d; do
+      max=$([ $r = c ] && echo 10000 || echo 2000000)
+      "$bin" run "$src/configs/quick_rh_nbv.yaml" --seed 4 --out "$work/$r" --no-progress \
+        --set run.max_time_s=60 --set run.coverage_curve_interval_s=20 \
+        --set run.coverage_curve_max_points=$max > "$work/$r.log" 2>&1 \
+        || { cat "$work/$r.log"; fail "run $r exited non-zero"; }
+    done
+    cmp "$work/c/trajectory.csv" "$work/d/trajectory.csv" || fail "the curve's subset changed the flight"
+    python3 - "$work/c/metrics.json" "$work/d/metrics.json" <<'PY' || exit 1
+import json, sys
+c, d = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+curve = c["coverage_curve"]
+if len(curve) < 3: sys.exit(f"FAIL: {len(curve)} curve points")
+if any(p["ground_truth_points"] > 10000 for p in curve[:-1]): sys.exit("FAIL: a curve point used more than 10000")
+if curve[-1]["ground_truth_points"] != c["ground_truth_points"]: sys.exit("FAIL: the last curve point is not the final figure")
+for key in ("surface_coverage", "observable_coverage", "avg_confidence"):
+    if c[key] != d[key]: sys.exit(f"FAIL: final {key} {c[key]} != {d[key]}")
+for pc, pd in zip(curve[:-1], d["coverage_curve"][:-1]):
+    if abs(pc["surface_coverage"] - pd["surface_coverage"]) > 0.02: sys.exit(f"FAIL: estimate {pc} far from {pd}")
+PY
     # surfscout eval scores the written surface.ply to the run's own coverage.
     "$bin" eval --mesh builtin:quick --points "$work/a/surface.ply" > "$work/eval.json" \
       || fail "eval exited non-zero"

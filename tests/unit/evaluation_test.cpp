@@ -144,6 +144,44 @@ TEST(SampleSurface, RejectsBadArguments) {
 
 // ------------------------------------------------------------------ coverage
 
+TEST(SubsampleSurface, AnEvenSubsetEstimatesCoverageAndKeepsTheArea) {
+  TriangleMesh mesh;
+  addCube(mesh, Vec3::Zero(), Vec3::Ones());
+  addCube(mesh, Vec3(2, 0, 0), Vec3(2.5, 0.5, 2));
+  SurfaceGroundTruth truth = sampleSurface(mesh, kLargeBox, 0.01);
+  // Observable: everything above z = 0.7 (a third of the points or so).
+  truth.observable.resize(truth.points_W.size());
+  for (std::size_t k = 0; k < truth.points_W.size(); ++k)
+    truth.observable[k] = truth.points_W[k].z() > 0.7f ? 1 : 0;
+  const std::size_t max_points = truth.points_W.size() / 20;
+  const SurfaceGroundTruth subset = subsampleSurface(truth, max_points);
+  ASSERT_LE(subset.points_W.size(), max_points);
+  EXPECT_GE(subset.points_W.size(), max_points * 9 / 10);
+  ASSERT_EQ(subset.weights_m2.size(), subset.points_W.size());
+  ASSERT_EQ(subset.observable.size(), subset.points_W.size());
+  double weight = 0;
+  for (float w : subset.weights_m2) weight += w;
+  EXPECT_NEAR(weight, truth.area_m2, 1e-3 * truth.area_m2);
+
+  // A reconstruction of the first cube only, with its top half: the subset's
+  // estimates are within a point of the full figures.
+  std::vector<SurfacePoint> reconstruction;
+  for (const SurfacePoint& p : asReconstruction(sampleSurface(mesh, kLargeBox, 0.03))) {
+    if (p.p_W.x() < 1.5 && p.p_W.z() > 0.5) reconstruction.push_back(p);
+  }
+  const CoverageResult full = evaluateCoverage(truth, reconstruction, 0.05);
+  const CoverageResult estimate = evaluateCoverage(subset, reconstruction, 0.05);
+  ASSERT_GT(full.surface_coverage, 0.1);
+  EXPECT_NEAR(estimate.surface_coverage, full.surface_coverage, 0.01);
+  EXPECT_NEAR(estimate.observable_coverage, full.observable_coverage, 0.01);
+  EXPECT_EQ(estimate.gt_points, subset.points_W.size());
+
+  const SurfaceGroundTruth again = subsampleSurface(truth, max_points);
+  EXPECT_EQ(again.points_W, subset.points_W) << "the subset depends on nothing but its inputs";
+  EXPECT_EQ(subsampleSurface(truth, truth.points_W.size()).points_W, truth.points_W);
+  EXPECT_THROW(subsampleSurface(truth, 0), std::invalid_argument);
+}
+
 TEST(Coverage, AReconstructionSampledFromTheTruthScoresFull) {
   TriangleMesh mesh;
   addCube(mesh, Vec3::Zero(), Vec3::Ones());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -275,6 +276,42 @@ SurfaceGroundTruth sampleSurface(const TriangleMesh& mesh_W, const Aabb& box_W, 
   }
   truth.area_m2 = std::accumulate(truth.weights_m2.begin(), truth.weights_m2.end(), 0.0);
   return truth;
+}
+
+SurfaceGroundTruth subsampleSurface(const SurfaceGroundTruth& truth, std::size_t max_points) {
+  if (max_points == 0) throw std::invalid_argument("subsampleSurface: max_points must be >= 1");
+  const std::size_t n = truth.points_W.size();
+  if (n <= max_points) return truth;
+  // splitmix64's finaliser: consecutive indices map to unrelated values, so
+  // "below the threshold" keeps an even share of every stretch of points.
+  const auto mix = [](std::uint64_t x) {
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  };
+  // The kept count is binomial: aim six standard deviations below the bound,
+  // so that the cut below (which would favour the first points) never acts.
+  const auto m = static_cast<double>(max_points);
+  const double share = (m >= 100 ? m - 6 * std::sqrt(m) : m / 2) / static_cast<double>(n);
+  const auto threshold = static_cast<std::uint64_t>(share * 18446744073709551615.0);
+  SurfaceGroundTruth subset;
+  subset.box_W = truth.box_W;
+  subset.spacing_m = truth.spacing_m / std::sqrt(share);
+  subset.patch_size_m = truth.patch_size_m;
+  subset.area_m2 = truth.area_m2;
+  subset.observable_share = truth.observable_share;
+  const bool has_observability = !truth.observable.empty();
+  double kept_weight = 0;
+  for (std::size_t k = 0; k < n && subset.points_W.size() < max_points; ++k) {
+    if (mix(k + 1) > threshold) continue;
+    subset.points_W.push_back(truth.points_W[k]);
+    subset.weights_m2.push_back(truth.weights_m2[k]);
+    kept_weight += truth.weights_m2[k];
+    if (has_observability) subset.observable.push_back(truth.observable[k]);
+  }
+  const double scale = kept_weight > 0 ? truth.area_m2 / kept_weight : 1.0;
+  for (float& weight : subset.weights_m2) weight = static_cast<float>(weight * scale);
+  return subset;
 }
 
 }  // namespace surfscout

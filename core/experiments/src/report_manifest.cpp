@@ -127,10 +127,12 @@ Aabb validateMetrics(const json& metrics, const fs::path& file) {
     const std::string at = where + ": coverage_curve[" + std::to_string(i) + "]";
     if (!curve[i].is_object()) throw InputError(at + " must be an object");
     requireKey(curve[i], "t_s", Kind::kNonNegative, at);
-    // Every curve besides time and path length is a share the report plots on [0, 1].
+    // Every curve besides time, path length and the ground truth's size is a
+    // share the report plots on [0, 1].
     for (const auto& item : curve[i].items()) {
-      const bool along = item.key() == "t_s" || item.key() == "path_length_m";
-      requireKey(curve[i], item.key(), along ? Kind::kNonNegative : Kind::kFractionOrNull, at);
+      const bool amount = item.key() == "t_s" || item.key() == "path_length_m" ||
+                          item.key() == "ground_truth_points";
+      requireKey(curve[i], item.key(), amount ? Kind::kNonNegative : Kind::kFractionOrNull, at);
     }
     const double t_s = curve[i].at("t_s").get<double>();
     if (t_s < previous_s) {

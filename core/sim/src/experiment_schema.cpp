@@ -27,6 +27,9 @@ ParamSpecs runParamSpecs() {
             "Spacing of the ground-truth surface samples (well below coverage_threshold_m)")
       .real("coverage_curve_interval_s", 300, 1, 1e6, "s",
             "Simulated time between two points of the coverage curve")
+      .integer("coverage_curve_max_points", 2'000'000, 10'000, 1e9, "",
+               "Ground-truth points the coverage curve's points before the last are evaluated "
+               "on (an even, fixed subset when the scene has more); the final figures use all")
       .boolean("analyze_at_end", true,
                "Run the surface analyzer over the box at the end and write low_confidence.ply")
       .real(

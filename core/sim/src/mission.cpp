@@ -65,7 +65,9 @@ class Mission final : private FlightEnvironment {
   /// Runs the loop's own motion (escape, spin) and books it to `mode`.
   template <typename Motion>
   void ownMotion(const char* mode, Motion motion);
-  void addCoveragePoint();
+  /// `final`: over every ground-truth point (the run's figures); otherwise
+  /// over the referee's curve subset.
+  void addCoveragePoint(bool final);
   void measureExplored();
   void end(const Termination& termination);
   std::vector<SurfacePoint> lowConfidenceAtEnd();
@@ -120,7 +122,7 @@ RunOutcome Mission::run() {
   while (true) {
     const double t_s = flight_->timeS();
     if (curve.due(t_s)) {
-      addCoveragePoint();
+      addCoveragePoint(false);
       curve.taken(t_s);
     }
     if (explored_check.due(t_s)) {
@@ -154,7 +156,7 @@ RunOutcome Mission::run() {
     ownMotion(ModeAttribution::kLookAround, [&] { flight_->spin(); });
   }
   progress_.finish();
-  addCoveragePoint();  // the final figures, also the curve's last point
+  addCoveragePoint(true);  // the final figures, also the curve's last point
   wall_time_s_ = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double sim_s = flight_->timeS();
   log_.info("finished: {} ({}); simulated {:.1f} s in {:.1f} s wall: ratio {:.2f}", termination_.by,
@@ -187,6 +189,7 @@ void Mission::setUp() {
   referee.start_free_radius_m = run.getDouble("start_free_radius_m");
   referee.surface_spacing_m = run.getDouble("ground_truth_spacing_m");
   referee.coverage_threshold_m = run.getDouble("coverage_threshold_m");
+  referee.curve_max_points = static_cast<std::size_t>(run.getInt("coverage_curve_max_points"));
   referee_ =
       std::make_unique<Referee>(scene_, robot_, plugins_.sensorModel(), referee, cpu_s_, log_);
   // The robot occupies its start, so the space around it is free; the camera
@@ -269,13 +272,15 @@ void Mission::capture(const Pose4& q, double t_s) {
   }
 }
 
-void Mission::addCoveragePoint() {
+void Mission::addCoveragePoint(bool final) {
   ScopedCpuTimer timer(cpu_s_, "metrics");
   reconstruction_ = plugins_.call("surface", "extract()",
                                   [&] { return plugins_.surface().extract(scene_.box_W); });
-  coverage_ = referee_->coverage(reconstruction_);
+  const CoverageResult coverage =
+      final ? referee_->coverage(reconstruction_) : referee_->curveCoverage(reconstruction_);
+  if (final) coverage_ = coverage;
   coverage_curve_.push_back(
-      CoveragePoint{flight_->timeS(), flight_->pathLengthM(), coverage_, explored_fraction_});
+      CoveragePoint{flight_->timeS(), flight_->pathLengthM(), coverage, explored_fraction_});
 }
 
 void Mission::measureExplored() {

@@ -61,6 +61,14 @@ Referee::Referee(const Scene& scene, const RobotModel& robot, const SensorModel&
   }
   log.info("ground truth surface: {:.1f} m^2 in the box, {} points, {:.1f} % observable",
            surface_.area_m2, surface_.points_W.size(), 100 * surface_.observable_share);
+  if (surface_.points_W.size() > options.curve_max_points) {
+    ScopedCpuTimer timer(cpu_s, "ground_truth");
+    curve_surface_ = subsampleSurface(surface_, options.curve_max_points);
+    log.info(
+        "coverage curve: {} of the points (run.coverage_curve_max_points); the final "
+        "figures use all",
+        curve_surface_.points_W.size());
+  }
   audit_ = std::make_unique<CollisionAudit>(scene.mesh_W, robot.collision);
   if (audit_->collides(scene.start)) {
     throw SceneError("scene.start: the robot at the start pose intersects the structure");
@@ -100,6 +108,10 @@ double Referee::exploredFraction(const std::function<bool(const Vec3&)>& is_know
 
 CoverageResult Referee::coverage(const std::vector<SurfacePoint>& reconstruction_W) const {
   return evaluateCoverage(surface_, reconstruction_W, options_.coverage_threshold_m);
+}
+
+CoverageResult Referee::curveCoverage(const std::vector<SurfacePoint>& reconstruction_W) const {
+  return evaluateCoverage(curveSurface(), reconstruction_W, options_.coverage_threshold_m);
 }
 
 }  // namespace surfscout

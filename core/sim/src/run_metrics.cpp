@@ -30,7 +30,8 @@ json curveJson(const std::vector<CoveragePoint>& curve) {
                        {"surface_coverage", point.coverage.surface_coverage},
                        {"observable_coverage", point.coverage.observable_coverage},
                        {"avg_confidence", point.coverage.avg_confidence},
-                       {"explored_free_fraction", point.explored_free_fraction}});
+                       {"explored_free_fraction", point.explored_free_fraction},
+                       {"ground_truth_points", point.coverage.gt_points}});
   }
   return out;
 }

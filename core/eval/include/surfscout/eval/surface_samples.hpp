@@ -55,6 +55,17 @@ inline constexpr double kDefaultPatchSize_m = 0.1;
 SurfaceGroundTruth sampleSurface(const TriangleMesh& mesh_W, const Aabb& box_W, double spacing_m,
                                  double patch_size_m = kDefaultPatchSize_m);
 
+/// At most `max_points` of `truth`'s points, for estimates that need not be
+/// exact (the coverage curve between a run's start and its end): a point is
+/// kept by a hash of its index, not by its place in the sampling order, so
+/// that the kept share is the same on every part of the surface and no
+/// lattice row or triangle is favoured. Weights are scaled so that they still
+/// sum to area_m2; observability flags are kept, patches are not (the subset
+/// is for evaluateCoverage, not computeObservability). Deterministic; `truth`
+/// itself when it has no more than max_points. Throws std::invalid_argument
+/// when max_points is 0.
+SurfaceGroundTruth subsampleSurface(const SurfaceGroundTruth& truth, std::size_t max_points);
+
 /// Area of the part of `mesh_W` inside the closed box `box_W` (m²): what
 /// sampleSurface's weights sum to, without sampling. O(triangles).
 double areaInBox(const TriangleMesh& mesh_W, const Aabb& box_W);

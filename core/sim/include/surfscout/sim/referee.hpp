@@ -24,11 +24,12 @@
 namespace surfscout {
 
 struct RefereeOptions {
-  double map_resolution_m = 0.2;       // the free space is voxelised at the map's resolution
-  double min_passage_m = 0.9;          // run.ground_truth_min_passage_m
-  double start_free_radius_m = 0.8;    // run.start_free_radius_m
-  double surface_spacing_m = 0.01;     // run.ground_truth_spacing_m
-  double coverage_threshold_m = 0.05;  // run.coverage_threshold_m
+  double map_resolution_m = 0.2;             // the free space is voxelised at the map's resolution
+  double min_passage_m = 0.9;                // run.ground_truth_min_passage_m
+  double start_free_radius_m = 0.8;          // run.start_free_radius_m
+  double surface_spacing_m = 0.01;           // run.ground_truth_spacing_m
+  double coverage_threshold_m = 0.05;        // run.coverage_threshold_m
+  std::size_t curve_max_points = 2'000'000;  // run.coverage_curve_max_points
 };
 
 /// Refuses (MemoryBudgetError, naming the keys that drive the size) a scene
@@ -56,17 +57,28 @@ class Referee {
   /// there is none).
   double exploredFraction(const std::function<bool(const Vec3&)>& is_known_free) const;
 
+  /// Coverage over every ground-truth point: the run's figures.
   CoverageResult coverage(const std::vector<SurfacePoint>& reconstruction_W) const;
+  /// Coverage over at most curve_max_points of them (subsampleSurface): the
+  /// coverage curve's points before the last, whose cost a run pays every
+  /// run.coverage_curve_interval_s (37.7 M points on powerplant: seconds each).
+  CoverageResult curveCoverage(const std::vector<SurfacePoint>& reconstruction_W) const;
+  /// How many ground-truth points curveCoverage evaluates.
+  std::size_t curvePoints() const { return curveSurface().points_W.size(); }
 
   const FreeSpaceGroundTruth& freeSpace() const { return free_space_; }
   const SurfaceGroundTruth& surface() const { return surface_; }
 
  private:
   void checkStartFree(const Scene& scene) const;
+  const SurfaceGroundTruth& curveSurface() const {
+    return curve_surface_.points_W.empty() ? surface_ : curve_surface_;
+  }
 
   RefereeOptions options_;
   FreeSpaceGroundTruth free_space_;
   SurfaceGroundTruth surface_;
+  SurfaceGroundTruth curve_surface_;  // empty when surface_ is small enough
   std::unique_ptr<CollisionAudit> audit_;
   Aabb start_cube_W_;
 };
