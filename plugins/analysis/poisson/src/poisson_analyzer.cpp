@@ -161,12 +161,9 @@ class PoissonAnalyzer final : public SurfaceAnalyzer {
   SurfaceAnalysis analyze(const std::vector<SurfacePoint>& surface_W, const Aabb& region_W,
                           double model_voxel_m) override {
     lifecycle_.requireSetUp("analyze");
+    if (auto rejected = rejectAnalysisInputs(surface_W, region_W, model_voxel_m, min_points_))
+      return *rejected;
     SurfaceAnalysis result;
-    if (!(model_voxel_m > 0) || !std::isfinite(model_voxel_m)) {
-      result.message =
-          "model_voxel_m = " + std::to_string(model_voxel_m) + ": must be positive and finite";
-      return result;
-    }
 
     // Conf(p) and the orientation of p look up to conf_radius_m around samples
     // that lie in the region: the neighbours may sit just outside it.
@@ -183,13 +180,6 @@ class PoissonAnalyzer final : public SurfaceAnalyzer {
         cloud.points_.push_back(point.p_W);
         cloud.normals_.push_back(point.normal_W);
       }
-    }
-    if (cloud.points_.size() < min_points_) {
-      result.status = SurfaceAnalysis::Status::kTooFewPoints;
-      result.message =
-          std::to_string(cloud.points_.size()) +
-          " surface points inside the region, min_points = " + std::to_string(min_points_);
-      return result;
     }
     const Aabb data_W{cloud.GetMinBound(), cloud.GetMaxBound()};
 

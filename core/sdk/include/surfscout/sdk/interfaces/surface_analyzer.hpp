@@ -10,7 +10,9 @@
 // Frames: W, metres. Ownership: inputs borrowed for the call only.
 // Thread safety: one analyze() at a time per instance.
 
+#include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,28 @@ struct SurfaceAnalysis {
   /// The tentative samples with Conf(p) below the analyzer's threshold (P_surf).
   std::vector<SurfacePoint> low_confidence;
 };
+
+/// The checks every analyze() starts with: the result to return at once when
+/// `model_voxel_m` is not positive and finite (kFailed) or fewer than
+/// `min_points` of `surface_W` lie inside `region_W` (kTooFewPoints), each with
+/// its message; nullopt when the analysis can go on.
+inline std::optional<SurfaceAnalysis> rejectAnalysisInputs(
+    const std::vector<SurfacePoint>& surface_W, const Aabb& region_W, double model_voxel_m,
+    std::size_t min_points) {
+  SurfaceAnalysis result;
+  if (!(model_voxel_m > 0) || !std::isfinite(model_voxel_m)) {
+    result.message =
+        "model_voxel_m = " + std::to_string(model_voxel_m) + ": must be positive and finite";
+    return result;
+  }
+  std::size_t inside = 0;
+  for (const SurfacePoint& point : surface_W) inside += region_W.contains(point.p_W) ? 1 : 0;
+  if (inside >= min_points) return std::nullopt;
+  result.status = SurfaceAnalysis::Status::kTooFewPoints;
+  result.message = std::to_string(inside) +
+                   " surface points inside the region, min_points = " + std::to_string(min_points);
+  return result;
+}
 
 class SurfaceAnalyzer {
  public:
