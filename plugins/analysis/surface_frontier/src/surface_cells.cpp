@@ -34,7 +34,10 @@ SurfaceCells::SurfaceCells(const std::vector<SurfacePoint>& points_W, const Aabb
   // Ordered by (cell, side): the samples come out in the same order every run.
   std::map<std::uint64_t, Accumulator> bins;
   for (const SurfacePoint& point : points_W) {
-    if (!extent_W.contains(point.p_W)) continue;
+    // A point without a direction or a confidence says nothing a cell could use.
+    if (!extent_W.contains(point.p_W) || !point.normal_W.allFinite() ||
+        !std::isfinite(point.confidence))
+      continue;
     Accumulator& bin =
         bins[cellKey(point.p_W) * 8 + static_cast<std::uint64_t>(sideOf(point.normal_W))];
     bin.sum_p += point.p_W;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -145,6 +146,26 @@ TEST_F(SurfaceFrontierTest, AGapWiderThanTwiceTheFillDistanceStaysOpen) {
     if (x < 1.9) ++continued;
   }
   EXPECT_GT(continued, 0u);
+}
+
+TEST_F(SurfaceFrontierTest, PointsWithoutANormalOrAConfidenceAreLeftOut) {
+  std::vector<SurfacePoint> points;
+  addSquare(points, kOffset_W, Vec3::UnitX(), Vec3::UnitY(), 2.0,
+            [](double, double) { return false; });
+  const Aabb region_W{kOffset_W - Vec3(2, 2, 1), kOffset_W + Vec3(2, 2, 1)};
+  const SurfaceAnalysis clean = analyze(points, region_W);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 100; ++k) {
+    points.push_back({kOffset_W + Vec3(0.01 * k, 0, 0), Vec3(nan, 0, 1), 1.0});
+    points.push_back({kOffset_W + Vec3(0, 0.01 * k, 0), Vec3::UnitZ(), nan});
+  }
+  const SurfaceAnalysis dirty = analyze(points, region_W);
+  ASSERT_EQ(dirty.status, SurfaceAnalysis::Status::kOk) << dirty.message;
+  ASSERT_EQ(dirty.tentative.size(), clean.tentative.size());
+  for (std::size_t k = 0; k < clean.tentative.size(); ++k) {
+    EXPECT_EQ(dirty.tentative[k].p_W, clean.tentative[k].p_W);
+    EXPECT_EQ(dirty.tentative[k].confidence, clean.tentative[k].confidence);
+  }
 }
 
 }  // namespace

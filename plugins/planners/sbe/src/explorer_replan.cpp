@@ -121,6 +121,8 @@ InspectionExplorer::SurfacePart InspectionExplorer::surfacePart(const Pose4& q_c
       q_curr, goal.q, samples,
       CoverConstraints{part.clusters, options_.dual, context_.sensor, goal.r_search_W}, *gtsp_,
       cost, options_.tour_budget_s);
+  counts_["surface_tour_rounds"] += tour.rounds;
+  counts_["surface_tour_nodes"] += static_cast<double>(cost.numNodes());
   if (tour.status == TourStatus::kInvalid) {
     // No tour through the views (e.g. q_goal is only reachable by a
     // passage the tour's legs miss): the direct path still may be.

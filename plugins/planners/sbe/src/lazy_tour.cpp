@@ -167,6 +167,7 @@ double LazyTourSolve::remainingS() const {
 InspectionTour LazyTourSolve::solve() {
   InspectionTour tour;
   for (int number = 1;; ++number) {
+    tour.rounds = number;
     const Round current = nextRound();
     TourProblem problem = roundProblem(current);
     const TourResult result = solver_.solve(problem, remainingS());

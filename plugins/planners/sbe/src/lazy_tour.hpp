@@ -41,6 +41,7 @@ struct InspectionTour {
   /// q_curr and a path to q_goal.
   std::vector<int> dropped;
   double cost_m = 0;  // length of `waypoints`
+  int rounds = 0;     // solve-and-evaluate rounds it took (each a whole solve)
 };
 
 /// Solve-and-evaluate rounds of planSurfaceTour and orderViews at most.
