@@ -196,6 +196,18 @@ TEST_F(RobotTest, MalformedOrNonPositiveSizesAreRejected) {
               AllOf(HasSubstr("cylinder radius 1e+300"), HasSubstr("in (0, 20] m")));
 }
 
+TEST_F(RobotTest, AJointFromALinkToItselfIsAnErrorNotALoop) {
+  // urdfdom 1.0 accepts it and makes the link its own parent (found by
+  // fuzzing: the walk to the root never ended).
+  EXPECT_THAT(
+      errorOf(
+          write("<robot name=\"r\"><link name=\"base_link\"><collision><geometry>"
+                "<sphere radius=\"0.3\"/></geometry></collision></link><link name=\"camera_link\"/>"
+                "<joint name=\"j\" type=\"fixed\"><parent link=\"camera_link\"/>"
+                "<child link=\"camera_link\"/></joint></robot>")),
+      HasSubstr("loop back to 'camera_link'"));
+}
+
 TEST_F(RobotTest, WhatIsNotPlainXmlIsNamedAsSuch) {
   EXPECT_THAT(errorOf(write("robot: {name: r}\n")), HasSubstr("not an XML file"));
   EXPECT_THAT(errorOf(write("")), HasSubstr("not an XML file"));

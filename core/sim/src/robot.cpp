@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -85,7 +86,14 @@ Transform opticalRotation() {
 /// fixed: the planners assume a rigid camera mount.
 Transform linkInRoot(const std::filesystem::path& urdf, const urdf::LinkConstSharedPtr& link) {
   Transform T_root_link = Transform::Identity();
+  // urdfdom 1.0 can hand over a tree that loops (a joint whose parent element
+  // is misspelt becomes a link's parent of itself): found by fuzzing.
+  std::set<const urdf::Link*> visited;
   for (auto current = link; current->getParent(); current = current->getParent()) {
+    if (!visited.insert(current.get()).second) {
+      fail(urdf, "the links above '" + link->name + "' loop back to '" + current->name +
+                     "' (a joint without a valid <parent link=...>?)");
+    }
     const auto& joint = *current->parent_joint;
     if (joint.type != urdf::Joint::FIXED) {
       fail(urdf, "joint '" + joint.name + "' between the root and link '" + link->name +
