@@ -48,7 +48,7 @@ SurfaceCells::SurfaceCells(const std::vector<SurfacePoint>& points_W, const Aabb
   for (const auto& [key, bin] : bins) {
     const auto count = static_cast<double>(bin.count);
     if (bin.sum_n.norm() < kMinAveragedNormal * count) continue;
-    if (!add(CellSample{bin.sum_p / count, bin.sum_n.normalized(), 0, true})) continue;
+    if (!add(CellSample{bin.sum_p / count, bin.sum_n.normalized(), 0})) continue;
     sum_confidence_.push_back(bin.sum_confidence);
     count_.push_back(bin.count);
   }
@@ -103,7 +103,7 @@ bool SurfaceCells::frontierDirection(int sample, Vec3& direction_W) const {
   std::vector<double> angles;
   forNeighbours(s.p_W, [&](int other) {
     const CellSample& o = samples_[static_cast<std::size_t>(other)];
-    if (other == sample || !o.observed) return;
+    if (other == sample || static_cast<std::size_t>(other) >= observed_) return;
     if (o.normal_W.dot(s.normal_W) < options_.same_surface_cos) return;
     const Vec3 offset = o.p_W - s.p_W;
     const Vec3 along = offset - offset.dot(s.normal_W) * s.normal_W;
@@ -134,7 +134,8 @@ bool SurfaceCells::nearOtherSurface(const Vec3& p_W, const Vec3& normal_W) const
   bool near = false;
   forNeighbours(p_W, [&](int other) {
     const CellSample& o = samples_[static_cast<std::size_t>(other)];
-    near = near || (o.observed && o.normal_W.dot(normal_W) < options_.same_surface_cos &&
+    near = near || (static_cast<std::size_t>(other) < observed_ &&
+                    o.normal_W.dot(normal_W) < options_.same_surface_cos &&
                     (o.p_W - p_W).squaredNorm() <= radius_sq);
   });
   return near;
@@ -160,7 +161,7 @@ void SurfaceCells::fill(const Aabb& region_W) {
           })) {
         break;
       }
-      if (!add(CellSample{p_W, source.normal_W, 0, false})) break;
+      if (!add(CellSample{p_W, source.normal_W, 0})) break;
     }
   }
 }

@@ -29,7 +29,6 @@ struct CellSample {
   Vec3 p_W;
   Vec3 normal_W;
   double confidence = 0;  // Conf(p_W), set by SurfaceCells::score
-  bool observed = false;
 };
 
 class SurfaceCells {

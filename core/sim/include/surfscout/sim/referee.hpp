@@ -63,8 +63,6 @@ class Referee {
   /// coverage curve's points before the last, whose cost a run pays every
   /// run.coverage_curve_interval_s (37.7 M points on powerplant: seconds each).
   CoverageResult curveCoverage(const std::vector<SurfacePoint>& reconstruction_W) const;
-  /// How many ground-truth points curveCoverage evaluates.
-  std::size_t curvePoints() const { return curveSurface().points_W.size(); }
 
   const FreeSpaceGroundTruth& freeSpace() const { return free_space_; }
   const SurfaceGroundTruth& surface() const { return surface_; }
