@@ -270,5 +270,39 @@ TEST_F(ResultsFolderTest, AKillAtAnyMomentLeavesTheOldOrTheNewResultWhole) {
   }
 }
 
+// Where RENAME_EXCHANGE is missing (NFS) the swap is two renames; a failure
+// or a kill between them must not cost the earlier result.
+TEST_F(ResultsFolderTest, WithoutTheExchangeTwoRenamesKeepAWholeResult) {
+  write(dir_, full(1));
+  const fs::path staging = dir_.string() + "_new";
+  fs::create_directory(staging);
+  markRunFolder(staging);
+  writeRunFiles(staging, full(2));
+  replaceByRenames(staging, dir_);
+  EXPECT_EQ(versionIn(dir_), 2);
+  EXPECT_FALSE(fs::exists(staging));
+  const auto beside = [&] {
+    int count = 0;
+    for (const auto& entry : fs::directory_iterator(dir_.parent_path())) {
+      count += entry.path().filename().string().starts_with("." + dir_.filename().string());
+    }
+    return count;
+  };
+  EXPECT_EQ(beside(), 0);
+
+  EXPECT_THROW(replaceByRenames(staging, dir_), FileWriteError);  // no staging: the 2nd fails
+  EXPECT_EQ(versionIn(dir_), 2);
+  EXPECT_EQ(beside(), 0);
+
+  // Killed between the renames: the earlier result waits beside the name.
+  const fs::path aside = dir_.parent_path() / ("." + dir_.filename().string() + ".earlier-abc123");
+  fs::rename(dir_, aside);
+  ResultsFolder claim(dir_);
+  EXPECT_EQ(versionIn(dir_), 2);
+  claim.write(full(3));
+  EXPECT_EQ(versionIn(dir_), 3);
+  EXPECT_EQ(beside(), 0);
+}
+
 }  // namespace
 }  // namespace surfscout

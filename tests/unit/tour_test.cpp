@@ -81,6 +81,24 @@ TEST(CheckProblem, NamesWhatIsWrong) {
   EXPECT_THAT(checkProblem(no_cost).value_or(""), HasSubstr("no cost function"));
 }
 
+TEST(CheckProblem, AnInitialOrderMustBeATourOfTheProblem) {
+  TourProblem problem = euclidean({{0, 0}, {1, 0}, {2, 0}, {3, 0}});
+  problem.initial_order = {3, 1, 0, 2};
+  EXPECT_FALSE(checkProblem(problem));
+  problem.initial_order = {3, 1, 0};
+  EXPECT_THAT(checkProblem(problem).value_or(""),
+              HasSubstr("initial_order: node 2 is visited 0 times"));
+  problem.initial_order = {3, 1, 0, 2};
+  problem.end = 3;
+  EXPECT_THAT(checkProblem(problem).value_or(""), HasSubstr("initial_order: the tour ends at"));
+  problem.end.reset();
+  problem.clusters = {{0, 1}, {2, 3}};
+  problem.initial_order = {1, 3};
+  EXPECT_FALSE(checkProblem(problem));
+  problem.initial_order = {1, 0};
+  EXPECT_THAT(checkProblem(problem).value_or(""), HasSubstr("cluster 0 is visited 2 times"));
+}
+
 TEST(CheckTour, AcceptsValidToursAndNamesTheViolation) {
   TourProblem problem = euclidean({{0, 0}, {1, 0}, {2, 0}, {3, 0}});
   EXPECT_FALSE(checkTour(problem, {2, 0, 3, 1}));

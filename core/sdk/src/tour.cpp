@@ -27,6 +27,37 @@ std::string unitName(const TourProblem& problem) {
   return problem.clusters.empty() ? "node" : "cluster";
 }
 
+/// Why `order` is not a tour of the well-formed `problem`, or nullopt.
+std::optional<std::string> tourError(const TourProblem& problem, const std::vector<int>& order) {
+  const int n = problem.num_nodes;
+  const auto clusters = clustersOf(problem);
+  const auto owner = ownerOf(clusters, n);
+  std::vector<int> visits(clusters.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const int v = order[k];
+    if (v < 0 || v >= n) {
+      return "order[" + std::to_string(k) + "] = " + std::to_string(v) +
+             " is not a node id in [0, " + std::to_string(n) + ")";
+    }
+    ++visits[owner[v]];
+  }
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    if (visits[c] != 1) {
+      return unitName(problem) + " " + std::to_string(c) + " is visited " +
+             std::to_string(visits[c]) + " times, not once";
+    }
+  }
+  if (problem.start && order.front() != *problem.start) {
+    return "the tour starts at node " + std::to_string(order.front()) +
+           ", not at the fixed start " + std::to_string(*problem.start);
+  }
+  if (problem.end && order.back() != *problem.end) {
+    return "the tour ends at node " + std::to_string(order.back()) + ", not at the fixed end " +
+           std::to_string(*problem.end);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 double tourCost(const TourProblem& problem, const std::vector<int>& order) {
@@ -86,38 +117,15 @@ std::optional<std::string> checkProblem(const TourProblem& problem, int first_id
              id(owner[s]) + ", which is visited once";
     }
   }
+  if (!problem.initial_order.empty()) {
+    if (auto error = tourError(problem, problem.initial_order)) return "initial_order: " + *error;
+  }
   return std::nullopt;
 }
 
 std::optional<std::string> checkTour(const TourProblem& problem, const std::vector<int>& order) {
   if (auto error = checkProblem(problem)) return "invalid problem: " + *error;
-  const int n = problem.num_nodes;
-  const auto clusters = clustersOf(problem);
-  const auto owner = ownerOf(clusters, n);
-  std::vector<int> visits(clusters.size(), 0);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const int v = order[k];
-    if (v < 0 || v >= n) {
-      return "order[" + std::to_string(k) + "] = " + std::to_string(v) +
-             " is not a node id in [0, " + std::to_string(n) + ")";
-    }
-    ++visits[owner[v]];
-  }
-  for (std::size_t c = 0; c < clusters.size(); ++c) {
-    if (visits[c] != 1) {
-      return unitName(problem) + " " + std::to_string(c) + " is visited " +
-             std::to_string(visits[c]) + " times, not once";
-    }
-  }
-  if (problem.start && order.front() != *problem.start) {
-    return "the tour starts at node " + std::to_string(order.front()) +
-           ", not at the fixed start " + std::to_string(*problem.start);
-  }
-  if (problem.end && order.back() != *problem.end) {
-    return "the tour ends at node " + std::to_string(order.back()) + ", not at the fixed end " +
-           std::to_string(*problem.end);
-  }
-  return std::nullopt;
+  return tourError(problem, order);
 }
 
 namespace {

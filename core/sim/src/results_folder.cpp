@@ -24,7 +24,10 @@ constexpr const char* kResolvedConfig = "config.resolved.yaml";
 constexpr const char* kResolvedConfigFirstLine = "# resolved config";
 constexpr const char* kMetrics = "metrics.json";
 constexpr const char* kStaging = ".staging-";  // + mkdtemp's six characters
-constexpr std::size_t kTemplateChars = 6;      // "XXXXXX"
+// The earlier result stepping aside in replaceByRenames; as long as kStaging,
+// so that the length checks cover both.
+constexpr const char* kEarlier = ".earlier-";
+constexpr std::size_t kTemplateChars = 6;  // "XXXXXX"
 // A result file's longest temporary name (".planner_overlays.json.XXXXXX")
 // with the staging folder above it, rounded up.
 constexpr std::size_t kDeepestFileChars = 64;
@@ -97,6 +100,32 @@ void removeStagingLeftovers(const fs::path& folder, const std::string& prefix) {
 
 std::string siblingStagingPrefix(const fs::path& dir) {
   return "." + dir.filename().string() + kStaging;
+}
+
+std::string siblingEarlierPrefix(const fs::path& dir) {
+  return "." + dir.filename().string() + kEarlier;
+}
+
+/// A kill between replaceByRenames' two renames leaves no folder named `dir`
+/// and the earlier result beside it, whole: it takes its name back.
+void restoreEarlier(const fs::path& dir) {
+  std::error_code error;
+  if (fs::exists(fs::symlink_status(dir, error))) return;
+  const std::string prefix = siblingEarlierPrefix(dir);
+  for (const auto& entry : fs::directory_iterator(dir.parent_path(), error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() == prefix.size() + kTemplateChars && name.starts_with(prefix) &&
+        !fs::is_symlink(entry.symlink_status(error)) &&
+        fs::exists(entry.path() / kMetrics, error)) {
+      try {
+        // Locked: a run is between the two renames now, not killed there.
+        const FolderLock idle(entry.path(), "is being replaced");
+        fs::rename(entry.path(), dir, error);
+      } catch (const ResultsFolderError&) {
+      }
+      return;
+    }
+  }
 }
 
 void renameOrThrow(const fs::path& from, const fs::path& to) {
@@ -195,6 +224,7 @@ ResultsFolder::ResultsFolder(fs::path dir) : dir_(std::move(dir)) {
   // replace that folder, not the link.
   if (fs::is_symlink(fs::symlink_status(dir_, error))) dir_ = fs::canonical(dir_, error);
   dir_ = fs::absolute(dir_, error).lexically_normal();
+  restoreEarlier(dir_);
   if (!fs::exists(dir_, error)) {
     fs::create_directories(dir_, error);
     if (error) throw ResultsFolderError(quoted(dir_) + ": cannot be created: " + error.message());
@@ -212,6 +242,8 @@ ResultsFolder::ResultsFolder(fs::path dir) : dir_(std::move(dir)) {
   if (!isRunFolder(dir_)) markRunFolder(dir_);
   removeStagingLeftovers(dir_, kStaging);
   removeStagingLeftovers(dir_.parent_path(), siblingStagingPrefix(dir_));
+  // Beside a whole result, an earlier one a kill left aside is superseded.
+  removeStagingLeftovers(dir_.parent_path(), siblingEarlierPrefix(dir_));
 }
 
 ResultsFolder::~ResultsFolder() {
@@ -264,17 +296,19 @@ void ResultsFolder::swapWith(const fs::path& staging) {
   if (errno != EINVAL && errno != ENOSYS && errno != EOPNOTSUPP) {
     throw FileWriteError(quoted(dir_) + ": cannot swap the new result in: " + std::strerror(errno));
   }
-  // A file system without the exchange (NFS): the earlier result steps aside
-  // under a staging name first, so that a kill between the two renames still
-  // leaves it whole (removed only by the next run into this folder).
-  const fs::path aside = makeStaging((dir_.parent_path() / siblingStagingPrefix(dir_)).string());
-  renameOrThrow(dir_, aside);
+  replaceByRenames(staging, dir_);
+}
+
+void replaceByRenames(const fs::path& staging, const fs::path& dir) {
+  const fs::path aside = makeStaging((dir.parent_path() / siblingEarlierPrefix(dir)).string());
+  renameOrThrow(dir, aside);  // replaces the empty folder mkdtemp made
   try {
-    renameOrThrow(staging, dir_);
+    renameOrThrow(staging, dir);
   } catch (...) {
-    renameOrThrow(aside, dir_);
+    renameOrThrow(aside, dir);
     throw;
   }
+  std::error_code error;
   fs::remove_all(aside, error);
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "surfscout/sdk/interfaces/tour_solver.hpp"
@@ -275,6 +276,60 @@ class InvalidProblemsAreReported : public TourSolverSuite {
   }
 };
 
+/// The contract of initial_order: the result never costs more, whatever the
+/// budget. From a tour far better than a construction, with no budget left, a
+/// solver that ignored it would return a worse one.
+class WarmStartIsNeverBeaten : public TourSolverSuite {
+ public:
+  using TourSolverSuite::TourSolverSuite;
+  void TestBody() override {
+    auto solver = make();
+    std::vector<std::pair<std::string, TourProblem>> cases;
+    for (const Variant& v : {Variant{true, false, false}, Variant{false, true, true}}) {
+      TourProblem problem = randomPoints(300, 13);
+      problem.closed = v.closed;
+      if (v.fix_start) problem.start = 10;
+      if (v.fix_end) problem.end = 20;
+      cases.emplace_back(v.name(), std::move(problem));
+    }
+    TourProblem clustered = randomClusters(60, 8);
+    clustered.start = clustered.clusters[0].front();
+    clustered.end = clustered.clusters[1].front();
+    cases.emplace_back("clusters, open+start+end", std::move(clustered));
+    for (auto& [name, problem] : cases) {
+      const TourResult good = solver->solve(problem, kBudgetS);
+      // A TSP-only solver's refusal is ValidClusterTourForEveryVariant's to report.
+      if (!problem.clusters.empty() && good.status == TourStatus::kInvalid) continue;
+      expectValid(problem, good, name);
+      problem.initial_order = good.order;
+      for (double budget_s : {0.0, kBudgetS}) {
+        const std::string what = name + ", budget " + std::to_string(budget_s) + " s";
+        const TourResult result = solver->solve(problem, budget_s);
+        expectValid(problem, result, what);
+        EXPECT_LE(result.cost, good.cost + 1e-9 * (1 + good.cost)) << what;
+      }
+    }
+  }
+};
+
+class InvalidInitialOrderIsReported : public TourSolverSuite {
+ public:
+  using TourSolverSuite::TourSolverSuite;
+  void TestBody() override {
+    auto solver = make();
+    TourProblem repeated = randomPoints(6, 7);
+    repeated.initial_order = {0, 1, 2, 3, 4, 4};
+    TourProblem wrong_start = randomPoints(6, 7);
+    wrong_start.start = 5;
+    wrong_start.initial_order = {0, 1, 2, 3, 4, 5};
+    for (const auto* problem : {&repeated, &wrong_start}) {
+      const TourResult result = solver->solve(*problem, kBudgetS);
+      EXPECT_EQ(result.status, TourStatus::kInvalid);
+      EXPECT_NE(result.message.find("initial_order"), std::string::npos) << result.message;
+    }
+  }
+};
+
 class LifecycleIsEnforced : public TourSolverSuite {
  public:
   using TourSolverSuite::TourSolverSuite;
@@ -305,6 +360,8 @@ void registerTourSolverSuite(const Registry& registry, const PluginInfo& info) {
   add<AsymmetricCostsAreReportedExactly>(registry, info.name, "AsymmetricCostsAreReportedExactly");
   add<NeverWorseThanNearestNeighbour>(registry, info.name, "NeverWorseThanNearestNeighbour");
   add<InvalidProblemsAreReported>(registry, info.name, "InvalidProblemsAreReported");
+  add<WarmStartIsNeverBeaten>(registry, info.name, "WarmStartIsNeverBeaten");
+  add<InvalidInitialOrderIsReported>(registry, info.name, "InvalidInitialOrderIsReported");
   add<LifecycleIsEnforced>(registry, info.name, "LifecycleIsEnforced");
 }
 

@@ -110,6 +110,10 @@ class LazyTourSolve {
   double remainingS() const;
   Round nextRound() const;
   TourProblem roundProblem(const Round& round) const;
+  /// The previous round's tour as nodes of `round`, which differs from it only
+  /// in what was learned: the solver's start. Empty for the first round and
+  /// when one of its candidates left the problem.
+  std::vector<int> warmStart(const Round& round) const;
   /// Evaluates the legs of the solver's `order` exactly.
   Legs evaluateLegs(const Round& round, const std::vector<int>& order);
   /// Removes the stranded candidates cut off from q_curr or q_goal; true when
@@ -131,9 +135,10 @@ class LazyTourSolve {
   TourSolver& solver_;
   PathCost& path_cost_;
   // Candidates: [0] = q_curr, [1] = q_goal, then every configuration.
-  std::vector<int> ids_;       // as PathCost nodes
-  std::vector<int> set_of_;    // the input set of each, -1 for q_curr and q_goal
-  std::vector<bool> removed_;  // left the problem: cut off from q_curr or q_goal
+  std::vector<int> ids_;            // as PathCost nodes
+  std::vector<int> set_of_;         // the input set of each, -1 for q_curr and q_goal
+  std::vector<bool> removed_;       // left the problem: cut off from q_curr or q_goal
+  std::vector<int> previous_tour_;  // the last round's tour, as candidates
 };
 
 LazyTourSolve::LazyTourSolve(const Pose4& q_curr, const Pose4& q_goal,
@@ -170,11 +175,14 @@ InspectionTour LazyTourSolve::solve() {
     tour.rounds = number;
     const Round current = nextRound();
     TourProblem problem = roundProblem(current);
+    problem.initial_order = warmStart(current);
     const TourResult result = solver_.solve(problem, remainingS());
     if (result.status == TourStatus::kInvalid) {
       tour.message = "tour solver: " + result.message;
       return tour;
     }
+    previous_tour_.clear();
+    for (int n : result.order) previous_tour_.push_back(current.active[n]);
 
     // Evaluate the legs exactly; a leg that was only estimated may be longer.
     const Legs legs = evaluateLegs(current, result.order);
@@ -194,6 +202,7 @@ InspectionTour LazyTourSolve::solve() {
     tour.status = legs.learned ? TourStatus::kTimeout : result.status;
     tour.message = result.message;
     Route route = routeOf(current, result.order);
+    problem.initial_order = result.order;
     if (constraints_ && !legs.learned && remainingS() > 0) refine(problem, current, route, tour);
     expand(route, tour);
     for (std::size_t k = 0; k < sets_.size(); ++k) {
@@ -231,6 +240,18 @@ TourProblem LazyTourSolve::roundProblem(const Round& round) const {
   problem.start = 0;
   problem.end = 1;
   return problem;
+}
+
+std::vector<int> LazyTourSolve::warmStart(const Round& round) const {
+  std::vector<int> node_of(ids_.size(), -1);
+  for (std::size_t n = 0; n < round.active.size(); ++n)
+    node_of[round.active[n]] = static_cast<int>(n);
+  std::vector<int> order;
+  for (int c : previous_tour_) {
+    if (node_of[c] < 0) return {};
+    order.push_back(node_of[c]);
+  }
+  return order;
 }
 
 LazyTourSolve::Legs LazyTourSolve::evaluateLegs(const Round& round, const std::vector<int>& order) {

@@ -55,8 +55,9 @@ inline constexpr int kMaxLazyTourRounds = 32;
 /// Costs are evaluated lazily, because an A* per blocked pair of hundreds of
 /// samples is far too slow: the solver sees the exact cost of pairs already
 /// evaluated and the straight-line distance (a lower bound) for the others;
-/// the legs of its tour are then evaluated exactly and the problem re-solved
-/// until the tour's legs were all exact before solving (it is then as good as
+/// the legs of its tour are then evaluated exactly and the problem re-solved,
+/// from that tour (TourProblem::initial_order), until the tour's legs were all
+/// exact before solving (it is then as good as
 /// a solve on the full matrix would find, since every other tour only looked
 /// cheaper). A tour leg with no path makes its samples that cannot be reached
 /// from q_curr or cannot reach q_goal leave the problem; a set left empty is

@@ -16,10 +16,11 @@ Frame::Frame(const TourProblem& problem, std::vector<double> weights)
     candidates_ = problem.clusters;
   }
   const int m = static_cast<int>(candidates_.size());
-  std::vector<int> owner(n_);
+  owner_.assign(n_ + 1, m);
   for (int c = 0; c < m; ++c) {
-    for (int v : candidates_[c]) owner[v] = c;
+    for (int v : candidates_[c]) owner_[v] = c;
   }
+  const std::vector<int>& owner = owner_;
   // -1: not fixed. start == end only happens in a one-cluster problem, where
   // the start says it all.
   const int start = problem.start.value_or(-1);
@@ -77,6 +78,26 @@ std::vector<int> Frame::order(const std::vector<int>& nodes) const {
   }
   if (rotate_end_last_) std::rotate(out.begin(), out.begin() + 1, out.end());
   return out;
+}
+
+Tour Frame::tour(const std::vector<int>& order) const {
+  std::vector<int> nodes = order;
+  const int root = slots_.front();
+  if (root == static_cast<int>(candidates_.size()) - 1) {
+    nodes.insert(nodes.begin(), n_);  // the dummy closes an open path
+  } else {
+    // A cycle begins anywhere: at the root's node (a fixed end is the root and
+    // order() rotates it back to last).
+    const auto first =
+        std::find_if(nodes.begin(), nodes.end(), [&](int v) { return owner_[v] == root; });
+    std::rotate(nodes.begin(), first, nodes.end());
+  }
+  Tour t;
+  for (int v : nodes) {
+    t.seq.push_back(owner_[v]);
+    t.sel.push_back(v);
+  }
+  return t;
 }
 
 std::optional<std::vector<double>> cacheCosts(const TourProblem& problem, std::string& error) {

@@ -11,6 +11,12 @@
 
 namespace surfscout::gtsp_two_opt {
 
+struct Tour {
+  std::vector<int> seq;  // token per slot
+  std::vector<int> sel;  // chosen node per slot
+  double cost = 0;       // cycle cost of `sel`
+};
+
 /// Every variant in one shape: a cycle of slots over tokens, the clusters plus
 /// a dummy cluster (token m) holding a dummy node (node n) whose edges cost
 /// nothing. The dummy turns an open path into a cycle; a closed tour with both
@@ -39,11 +45,15 @@ class Frame {
 
   /// The problem's node order for the chosen node per slot.
   std::vector<int> order(const std::vector<int>& nodes) const;
+  /// The inverse of order(): a valid tour of the problem as slots (its cost is
+  /// left to the search's cluster optimisation).
+  Tour tour(const std::vector<int>& order) const;
 
  private:
   int n_;
   std::vector<double> w_;  // (n + 1)^2; the dummy's row and column are 0
   std::vector<std::vector<int>> candidates_;
+  std::vector<int> owner_;  // token of each node; the dummy node's is the dummy token
   // token x token; empty for a TSP, whose tokens are its nodes and whose gaps
   // are therefore w_ itself (a second n^2 matrix would double the memory).
   std::vector<double> gap_;
@@ -51,12 +61,6 @@ class Frame {
   int lo_ = 0;
   int hi_ = 0;
   bool rotate_end_last_ = false;  // closed, only the end fixed: slot 0 holds the end
-};
-
-struct Tour {
-  std::vector<int> seq;  // token per slot
-  std::vector<int> sel;  // chosen node per slot
-  double cost = 0;       // cycle cost of `sel`
 };
 
 /// The costs between nodes of different clusters as a matrix with a zero

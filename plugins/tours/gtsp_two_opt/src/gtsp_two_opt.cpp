@@ -11,6 +11,8 @@
 // the tour changed. Or-opt moves of 1-3 clusters (a single cluster re-choosing
 // its node) follow, then iterated local search: kicks of the best tour, each
 // followed by the descent, `max_restarts` times or until the budget runs out.
+// A problem's initial tour replaces the nearest-neighbour construction and
+// gets `warm_start_restarts` kicks.
 // A plain TSP is the case of singleton clusters. Costs may be asymmetric.
 //
 // Files: gtsp_frame.* (the problem as a cycle of slots), gtsp_search.* (the
@@ -36,7 +38,10 @@ constexpr int kMaxFreeForEnumeration = 3;
 class GtspTwoOptSolver final : public TourSolver {
  public:
   explicit GtspTwoOptSolver(const ParamSet& params)
-      : lifecycle_("gtsp_two_opt"), max_restarts_(params.getInt("max_restarts")), rng_(0) {}
+      : lifecycle_("gtsp_two_opt"),
+        max_restarts_(params.getInt("max_restarts")),
+        warm_start_restarts_(params.getInt("warm_start_restarts")),
+        rng_(0) {}
 
   void setup(const Rng& rng) override {
     lifecycle_.requireNotSetUp("setup");
@@ -66,10 +71,12 @@ class GtspTwoOptSolver final : public TourSolver {
     } else {
       // Each solve replays the same stream: same seed and problem, same tour.
       Rng rng = rng_;
-      best = search.construct();
+      const bool warm = !problem.initial_order.empty();
+      best = warm ? frame.tour(problem.initial_order) : search.construct();
       search.descend(best, true);
+      const long long max_restarts = warm ? warm_start_restarts_ : max_restarts_;
       long long restarts = 0;
-      for (; restarts < max_restarts_ && !budget.expired(); ++restarts) {
+      for (; restarts < max_restarts && !budget.expired(); ++restarts) {
         Tour t = best;
         search.kick(t, rng);
         search.descend(t, false);
@@ -81,7 +88,7 @@ class GtspTwoOptSolver final : public TourSolver {
       if (budget.hasExpired()) {
         result.status = TourStatus::kTimeout;
         result.message = "wall-clock budget of " + std::to_string(budget_s) + " s ran out after " +
-                         std::to_string(restarts) + " of " + std::to_string(max_restarts_) +
+                         std::to_string(restarts) + " of " + std::to_string(max_restarts) +
                          " restarts";
       } else {
         result.status = TourStatus::kSolved;
@@ -104,6 +111,7 @@ class GtspTwoOptSolver final : public TourSolver {
 
   Lifecycle lifecycle_;
   long long max_restarts_;
+  long long warm_start_restarts_;
   Rng rng_;
 };
 
@@ -112,9 +120,13 @@ class GtspTwoOptSolver final : public TourSolver {
 
 SURFSCOUT_PLUGIN(registry) {
   surfscout::ParamSpecs specs;
-  specs.integer("max_restarts", 200, 0, 1e7, "",
-                "Double-bridge kicks of the best tour, each followed by the descent (0: one "
-                "descent from the nearest-neighbour tour)");
+  specs
+      .integer("max_restarts", 200, 0, 1e7, "",
+               "Double-bridge kicks of the best tour, each followed by the descent (0: one "
+               "descent from the nearest-neighbour tour)")
+      .integer("warm_start_restarts", 20, 0, 1e7, "",
+               "Kicks instead of max_restarts when the problem carries an initial tour: it is "
+               "the local optimum of a problem that changed little, so fewer are needed");
   registry.add<surfscout::TourSolver>(
       "gtsp_two_opt",
       "GTSP and TSP (open or closed, fixed start/end): generalised 2-opt with optimal node "

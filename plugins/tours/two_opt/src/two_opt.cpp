@@ -3,8 +3,9 @@
 // local search: a double-bridge kick of the best tour followed by the descent,
 // `max_restarts` times or until the wall-clock budget runs out. Work is bounded
 // by the restart count, not by time, so a solve that does not time out is
-// reproducible from the seed. Costs may be asymmetric: every move is evaluated
-// with the exact cost of the edges it reverses.
+// reproducible from the seed. A problem's initial tour replaces the
+// construction and gets `warm_start_restarts` kicks. Costs may be asymmetric: every move is
+// evaluated with the exact cost of the edges it reverses.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -74,6 +75,19 @@ class Frame {
     double total = cost(x.back(), x.front());
     for (std::size_t k = 1; k < x.size(); ++k) total += cost(x[k - 1], x[k]);
     return total;
+  }
+
+  /// The inverse of order(): a valid tour of the problem as slots.
+  std::vector<int> slots(std::vector<int> order) const {
+    if (slots_.front() == n_) {
+      order.insert(order.begin(), n_);  // the dummy closes an open path
+    } else {
+      // A cycle begins anywhere: at the root (a fixed end is the root and
+      // order() rotates it back to last).
+      std::rotate(order.begin(), std::find(order.begin(), order.end(), slots_.front()),
+                  order.end());
+    }
+    return order;
   }
 
   std::vector<int> order(const std::vector<int>& x) const {
@@ -264,7 +278,10 @@ std::optional<std::vector<double>> cacheCosts(const TourProblem& problem, std::s
 class TwoOptSolver final : public TourSolver {
  public:
   explicit TwoOptSolver(const ParamSet& params)
-      : lifecycle_("two_opt"), max_restarts_(params.getInt("max_restarts")), rng_(0) {}
+      : lifecycle_("two_opt"),
+        max_restarts_(params.getInt("max_restarts")),
+        warm_start_restarts_(params.getInt("warm_start_restarts")),
+        rng_(0) {}
 
   void setup(const Rng& rng) override {
     lifecycle_.requireNotSetUp("setup");
@@ -297,11 +314,13 @@ class TwoOptSolver final : public TourSolver {
     } else {
       // Each solve replays the same stream: same seed and problem, same tour.
       Rng rng = rng_;
-      best = search.nearestNeighbour();
+      const bool warm = !problem.initial_order.empty();
+      best = warm ? frame.slots(problem.initial_order) : search.nearestNeighbour();
       search.descend(best);
       double best_cost = frame.cycleCost(best);
+      const long long max_restarts = warm ? warm_start_restarts_ : max_restarts_;
       long long restarts = 0;
-      for (; restarts < max_restarts_ && !budget.expired(); ++restarts) {
+      for (; restarts < max_restarts && !budget.expired(); ++restarts) {
         std::vector<int> x = best;
         search.kick(x, rng);
         search.descend(x);
@@ -315,7 +334,7 @@ class TwoOptSolver final : public TourSolver {
       if (budget.hasExpired()) {
         result.status = TourStatus::kTimeout;
         result.message = "wall-clock budget of " + std::to_string(budget_s) + " s ran out after " +
-                         std::to_string(restarts) + " of " + std::to_string(max_restarts_) +
+                         std::to_string(restarts) + " of " + std::to_string(max_restarts) +
                          " restarts";
       } else {
         result.status = TourStatus::kSolved;
@@ -338,6 +357,7 @@ class TwoOptSolver final : public TourSolver {
 
   Lifecycle lifecycle_;
   long long max_restarts_;
+  long long warm_start_restarts_;
   Rng rng_;
 };
 
@@ -346,9 +366,13 @@ class TwoOptSolver final : public TourSolver {
 
 SURFSCOUT_PLUGIN(registry) {
   surfscout::ParamSpecs specs;
-  specs.integer("max_restarts", 100, 0, 1e7, "",
-                "Double-bridge kicks of the best tour, each followed by a 2-opt/Or-opt descent "
-                "(0: one descent from the nearest-neighbour tour)");
+  specs
+      .integer("max_restarts", 100, 0, 1e7, "",
+               "Double-bridge kicks of the best tour, each followed by a 2-opt/Or-opt descent "
+               "(0: one descent from the nearest-neighbour tour)")
+      .integer("warm_start_restarts", 10, 0, 1e7, "",
+               "Kicks instead of max_restarts when the problem carries an initial tour: it is "
+               "the local optimum of a problem that changed little, so fewer are needed");
   registry.add<surfscout::TourSolver>(
       "two_opt",
       "TSP (open or closed, fixed start/end): nearest neighbour, 2-opt + Or-opt, iterated "

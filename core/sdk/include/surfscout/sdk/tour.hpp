@@ -21,7 +21,8 @@ double tourCost(const TourProblem& problem, const std::vector<int>& order);
 
 /// Why `problem` is ill-formed (negative size, no cost function, clusters that
 /// are empty, overlap, name unknown nodes or miss some, start or end out of
-/// range, start and end in one cluster), or nullopt when it is well formed.
+/// range, start and end in one cluster, an initial_order that is not a tour),
+/// or nullopt when it is well formed.
 /// start == end is only satisfiable by a one-cluster problem. Messages count
 /// nodes and clusters from `first_id` and call a cluster `cluster_word`, so
 /// that a file's reader can speak the file's terms (TSPLIB: from 1, "set").

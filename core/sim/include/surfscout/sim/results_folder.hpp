@@ -124,6 +124,15 @@ class ResultsFolder {
   bool written_ = false;
 };
 
+/// The swap of a new result (the whole folder `staging`) for the earlier one
+/// in `dir` where renameat2's RENAME_EXCHANGE is missing (NFS): the earlier
+/// result steps aside as ".NAME.earlier-XXXXXX" beside `dir`, the new one
+/// takes the name, the earlier one is removed. When the second rename fails
+/// the earlier result is put back and FileWriteError thrown; a kill between
+/// the two leaves it aside, whole, and the next ResultsFolder claim of `dir`
+/// gives it its name back.
+void replaceByRenames(const std::filesystem::path& staging, const std::filesystem::path& dir);
+
 /// Writes `results` into `dir` (which must exist) as ResultsFolder::write
 /// does, file by file: what the staging folders are filled with.
 void writeRunFiles(const std::filesystem::path& dir, const RunResults& results);

@@ -7,6 +7,10 @@
 // own cluster), begins at `start` and ends at `end` when they are set; for
 // closed tours the return edge is included in the cost. When the wall-clock
 // budget runs out the best tour so far is returned with kTimeout.
+// Warm starts: a problem may carry a tour to improve on (initial_order, e.g.
+// the previous solve's tour of a problem whose costs changed a little); the
+// result is then never costlier than it, also when the budget runs out, and
+// local-search solvers start from it.
 // Moving nodes: a problem may carry a ViewRefinement, which lets a solver move
 // the visited configurations within their constraints (see below); solvers
 // that do not refine ignore it and their results carry no `refined`.
@@ -59,6 +63,10 @@ struct TourProblem {
   std::optional<int> start;  // fixed first node
   std::optional<int> end;    // fixed last node (open path)
   bool closed = false;       // return to the first node
+  /// A valid tour of this problem (checkTour) to improve on; empty: none. The
+  /// result costs no more than it (tourCost); an invalid one makes the
+  /// problem ill-formed (kInvalid).
+  std::vector<int> initial_order;
   /// Lets refining solvers move the configurations; ignored by the others.
   std::optional<ViewRefinement> refinement;
 };
