@@ -1,11 +1,11 @@
 # Integration tests: the CLI end to end.
 foreach(case version plugins validate_five_mistakes validate_configs bad_set bad_mesh missing_config
      run_quick config_folder validate_scene bad_yaml bad_out start_inside bad_numbers rerun_replaces
-     results_safety bounded_inputs located_errors)
+     results_safety bounded_inputs located_errors gazebo_world)
   add_test(NAME cli.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:surfscout>
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.${case} PROPERTIES LABELS integration TIMEOUT 300)
+  set_tests_properties(cli.${case} PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 
 # Every planner on the quick scene (tests/integration/planner_run_test.sh); the

@@ -360,6 +360,46 @@ PY
       "$bin" sweep "$work/long.yaml" --dry-run --out "$work/s"
     check "cannot load plugin" "$bin" validate "$src/configs/quick_rh_nbv.yaml" --set "plugin_paths=[$work/$long]"
     ;;
+  gazebo_world)
+    # The powerplant as a Gazebo world (an inline model, its mesh at scale 0.5
+    # through model://) has the mesh config's ground truth.
+    shared="$src/../shared/scenes/powerplant"
+    [ -f "$shared/powerplant.dae" ] || { echo "SKIP: $shared is absent"; exit 77; }
+    mkdir -p "$work/models/powerplant/meshes"
+    cp "$shared/model.config" "$work/models/powerplant/"
+    ln -s "$(cd "$shared" && pwd)/powerplant.dae" "$work/models/powerplant/meshes/powerplant.dae"
+    cat > "$work/models/plant.world" <<'SDF'
+<?xml version="1.0"?>
+<sdf version="1.6">
+  <world name="paper">
+    <model name="powerplant">
+      <static>true</static>
+      <link name="link">
+        <visual name="visual">
+          <geometry>
+            <mesh><uri>model://powerplant/meshes/powerplant.dae</uri><scale>0.5 0.5 0.5</scale></mesh>
+          </geometry>
+        </visual>
+      </link>
+    </model>
+  </world>
+</sdf>
+SDF
+    printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n' > "$work/one.ply"
+    box=(--box -26.5 -16 0 23.5 16 12 --start -24.5 -12.4 2.0 --spacing 0.05 --points "$work/one.ply")
+    "$bin" eval --mesh "$shared/powerplant.dae" --scale 0.5 "${box[@]}" > "$work/mesh.json" \
+      || fail "eval of the mesh"
+    "$bin" eval --mesh "$work/models/plant.world" "${box[@]}" > "$work/world.json" \
+      || fail "eval of the world"
+    python3 - "$work/mesh.json" "$work/world.json" <<'PY' || exit 1
+import json, sys
+mesh, world = (json.load(open(f)) for f in sys.argv[1:])
+for key in ("gt_area_m2", "observable_share", "free_volume_m3"):
+    print(f"{key}: mesh {mesh[key]}, world {world[key]}")
+    if abs(mesh[key] - world[key]) > 1e-6 * max(1.0, abs(mesh[key])):
+        sys.exit(f"FAIL: {key} differs")
+PY
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -13,6 +13,7 @@ foreach(entry
     "ground_truth_test surfscout_eval surfscout_testing"
     "evaluation_test surfscout_sim surfscout_testing"
     "scene_test surfscout_sim"
+    "gazebo_scene_test surfscout_sim"
     "robot_test surfscout_sim"
     "collision_audit_test surfscout_sim"
     "flight_test surfscout_sim"

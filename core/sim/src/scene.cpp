@@ -18,6 +18,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "scene_meshes.hpp"
 #include "surfscout/eval/ground_truth.hpp"
 #include "surfscout/sim/builtin_scenes.hpp"
 
@@ -32,12 +33,6 @@ constexpr double kDegenerateArea_m2 = 1e-12;
 // Vertices closer than this (after scaling and posing) are one vertex; float
 // positions of a 100 m scene are good to about 1e-5 m.
 constexpr double kWeldQuantum_m = 1e-5;
-
-// A triangle soup in double precision, before cleanup.
-struct RawMesh {
-  std::vector<Vec3> vertices;
-  std::vector<std::array<int, 3>> triangles;
-};
 
 /// What assimp would allocate, bounded before it reads: a PLY header's
 /// counts against the file's size (assimp reserves by them), and the file
@@ -61,6 +56,8 @@ void requireReadableBounded(const std::filesystem::path& file, const std::string
                             "reading a mesh file of " + formatBytes(bytes),
                             "simplify the mesh or set a larger budget");
 }
+
+}  // namespace
 
 RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where) {
   std::error_code error;
@@ -131,6 +128,15 @@ RawMesh readMeshFile(const std::filesystem::path& file, const std::string& where
   if (raw.triangles.empty()) throw SceneError(where + ": the mesh has no triangles");
   return raw;
 }
+
+void RawMesh::append(const RawMesh& other, const Eigen::Isometry3d& X, const Vec3& scale) {
+  const int base = static_cast<int>(vertices.size());
+  for (const Vec3& v : other.vertices) vertices.push_back(X * v.cwiseProduct(scale));
+  for (const auto& t : other.triangles)
+    triangles.push_back({base + t[0], base + t[1], base + t[2]});
+}
+
+namespace {
 
 struct QuantizedHash {
   std::size_t operator()(const std::array<long long, 3>& key) const {
@@ -245,8 +251,9 @@ ParamSpecs sceneParamSpecs() {
   ParamSpecs specs;
   specs
       .path("mesh", "builtin:quick",
-            "\"builtin:NAME\" (cathedral, plant, quick) or a mesh file (COLLADA, OBJ, STL, PLY, "
-            "AC3D); COLLADA <unit> is honoured, other formats are read as metres")
+            "\"builtin:NAME\" (cathedral, plant, quick), a mesh file (COLLADA, OBJ, STL, PLY, "
+            "AC3D; COLLADA <unit> is honoured, other formats are read as metres), a Gazebo world "
+            "or model file (.world, .sdf) or a Gazebo model folder (holding model.sdf)")
       .real("scale", 1.0, 1e-6, 1000.0, "",
             "factor applied to the mesh data (after any COLLADA <unit>), before yaw_rad and "
             "position_m")
@@ -329,8 +336,10 @@ RawMesh loadSceneData(const ParamSet& params, const SceneRules& rules, Scene& sc
     const std::filesystem::path file(mesh_value);
     if (box_min.empty()) throw rules.fail("box_min_m", "[]", "required for a mesh file");
     if (start.empty()) throw rules.fail("start", "[]", "required for a mesh file");
-    scene.name = file.stem().string();
-    raw = readMeshFile(file, rules.where());
+    scene.name =
+        file.filename().empty() ? file.parent_path().stem().string() : file.stem().string();
+    raw = isGazeboScene(file) ? readGazeboScene(file, rules.where())
+                              : readMeshFile(file, rules.where());
   }
   if (!box_min.empty()) {
     scene.box_W =

@@ -8,5 +8,6 @@ endif()
 if(SURFSCOUT_BUILD_BENCHMARKS)
   surfscout_add_benchmark(analyzer_comparison_benchmark
     SOURCES benchmarks/analyzer_comparison_benchmark.cpp
-    LIBRARIES surfscout_host DEPENDS surfscout_surface_frontier surfscout_poisson)
+    LIBRARIES surfscout_host surfscout_sim
+    DEPENDS surfscout_surface_frontier surfscout_poisson surfscout_depth_camera surfscout_tsdf)
 endif()
