@@ -6,3 +6,9 @@ surfscout_add_subsystem(sim PUBLIC surfscout_host surfscout_eval
 add_dependencies(surfscout_sim surfscout_git_revision)
 target_include_directories(surfscout_sim PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(surfscout_sim PRIVATE SURFSCOUT_VERSION="${PROJECT_VERSION}")
+# libstdc++'s <regex>, which libsdformat's headers include, trips GCC 12's
+# -Wmaybe-uninitialized at -O1 with the sanitizers (a false positive inside
+# std::function); the warning stays on for every other file.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/gazebo_scene.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()

@@ -23,6 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 class ResultsFolderTest : public ::testing::Test {
  protected:
@@ -302,6 +303,39 @@ TEST_F(ResultsFolderTest, WithoutTheExchangeTwoRenamesKeepAWholeResult) {
   claim.write(full(3));
   EXPECT_EQ(versionIn(dir_), 3);
   EXPECT_EQ(beside(), 0);
+}
+
+// A run between the two renames holds the result it moved aside: a second run
+// must wait, and nothing it would clean up is that run's.
+TEST_F(ResultsFolderTest, ARunBetweenTheTwoRenamesKeepsTheFolderBusy) {
+  write(dir_, full(1));
+  const std::string name = "." + dir_.filename().string();
+  const fs::path aside = dir_.parent_path() / (name + ".earlier-abc123");
+  fs::rename(dir_, aside);
+  {
+    const FolderLock mid_swap(aside, "held");
+    EXPECT_THAT([&] { ResultsFolder claim(dir_); },
+                ThrowsMessage<ResultsFolderError>(HasSubstr("is replacing the result")));
+    EXPECT_FALSE(fs::exists(dir_));
+    fs::create_directory(dir_);  // a claim between the check and the first rename
+    EXPECT_THAT([&] { ResultsFolder claim(dir_); },
+                ThrowsMessage<ResultsFolderError>(HasSubstr("is replacing the result")));
+    EXPECT_EQ(versionIn(aside), 1);
+  }
+
+  // A staging folder a live run holds is not a killed run's leftover.
+  fs::remove_all(dir_);
+  fs::rename(aside, dir_);
+  const fs::path staging = dir_.parent_path() / (name + ".staging-def456");
+  fs::create_directory(staging);
+  {
+    const FolderLock writing(staging, "held");
+    ResultsFolder claim(dir_);
+    EXPECT_TRUE(fs::exists(staging));
+  }
+  ResultsFolder{dir_};
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_EQ(versionIn(dir_), 1);
 }
 
 }  // namespace

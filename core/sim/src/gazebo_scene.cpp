@@ -32,8 +32,8 @@ namespace fs = std::filesystem;
 
 constexpr const char* kModelScheme = "model://";
 constexpr const char* kFileScheme = "file://";
-/// Segments around a cylinder or a sphere's latitude: 2 % of the area is lost
-/// to the chords, well below what coverage resolves.
+/// Segments around a cylinder or a sphere's latitude: under 1 % of the area
+/// is lost to the chords.
 constexpr int kRoundSegments = 32;
 /// SDFormat files are descriptions, not data: anything larger is not one.
 constexpr std::uintmax_t kMaxSdfBytes = 16u << 20;
@@ -64,7 +64,9 @@ std::string firstError(const sdf::Errors& errors) {
 }
 
 /// Where model://NAME/... is looked for: the scene file's folder and its
-/// parent (a model folder's siblings), then GAZEBO_MODEL_PATH, as Gazebo does.
+/// parent (a model folder's siblings), then GAZEBO_MODEL_PATH's folders.
+/// Gazebo's own defaults (~/.gazebo/models, the system's model folder) are
+/// not searched: a scene names where its models are.
 class ModelPaths {
  public:
   explicit ModelPaths(const fs::path& scene_file) {
@@ -263,7 +265,9 @@ RawMesh readGazeboScene(const fs::path& path, const std::string& where) {
   std::error_code error;
   if (!fs::is_regular_file(file, error))
     throw SceneError(where + ": " + file.string() + " is not a file");
-  if (fs::file_size(file, error) > kMaxSdfBytes) {
+  const std::uintmax_t bytes = fs::file_size(file, error);
+  if (error) throw SceneError(where + ": " + file.string() + ": " + error.message());
+  if (bytes > kMaxSdfBytes) {
     throw SceneError(where + ": " + file.string() + " is over " +
                      std::to_string(kMaxSdfBytes >> 20) + " MiB, too large for an SDFormat file");
   }

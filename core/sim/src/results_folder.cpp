@@ -87,12 +87,24 @@ fs::path makeStaging(const std::string& where) {
 }
 
 /// Removes `folder`'s entries named `prefix` + mkdtemp's six characters.
+/// Whether another process holds `folder`'s lock (or it went away meanwhile).
+bool lockedElsewhere(const fs::path& folder) {
+  try {
+    const FolderLock probe(folder, "is locked");
+    return false;
+  } catch (const ResultsFolderError&) {
+    return true;
+  }
+}
+
+/// Removes what killed runs left: the folders named `prefix` + six
+/// characters that no live run holds locked.
 void removeStagingLeftovers(const fs::path& folder, const std::string& prefix) {
   std::error_code error;
   for (const auto& entry : fs::directory_iterator(folder, error)) {
     const std::string name = entry.path().filename().string();
     if (name.size() == prefix.size() + kTemplateChars && name.starts_with(prefix) &&
-        name.find('.', prefix.size()) == std::string::npos) {
+        name.find('.', prefix.size()) == std::string::npos && !lockedElsewhere(entry.path())) {
       fs::remove_all(entry.path(), error);
     }
   }
@@ -106,25 +118,38 @@ std::string siblingEarlierPrefix(const fs::path& dir) {
   return "." + dir.filename().string() + kEarlier;
 }
 
-/// A kill between replaceByRenames' two renames leaves no folder named `dir`
-/// and the earlier result beside it, whole: it takes its name back.
-void restoreEarlier(const fs::path& dir) {
+/// The earlier results replaceByRenames has set aside beside `dir`.
+std::vector<fs::path> earlierResults(const fs::path& dir) {
+  std::vector<fs::path> found;
   std::error_code error;
-  if (fs::exists(fs::symlink_status(dir, error))) return;
   const std::string prefix = siblingEarlierPrefix(dir);
   for (const auto& entry : fs::directory_iterator(dir.parent_path(), error)) {
     const std::string name = entry.path().filename().string();
     if (name.size() == prefix.size() + kTemplateChars && name.starts_with(prefix) &&
-        !fs::is_symlink(entry.symlink_status(error)) &&
-        fs::exists(entry.path() / kMetrics, error)) {
-      try {
-        // Locked: a run is between the two renames now, not killed there.
-        const FolderLock idle(entry.path(), "is being replaced");
-        fs::rename(entry.path(), dir, error);
-      } catch (const ResultsFolderError&) {
-      }
-      return;
+        !fs::is_symlink(entry.symlink_status(error))) {
+      found.push_back(entry.path());
     }
+  }
+  return found;
+}
+
+ResultsFolderError busyReplacing(const fs::path& dir) {
+  return ResultsFolderError(dir.string() +
+                            ": another `surfscout run` is replacing the result in this folder; "
+                            "wait for it or pass another --out");
+}
+
+/// A kill between replaceByRenames' two renames leaves no folder named `dir`
+/// and the earlier result beside it, whole: it takes its name back. An aside
+/// still locked belongs to a run between the two renames now: `dir` is busy.
+void restoreEarlier(const fs::path& dir) {
+  std::error_code error;
+  if (fs::exists(fs::symlink_status(dir, error))) return;
+  for (const fs::path& aside : earlierResults(dir)) {
+    if (!fs::exists(aside / kMetrics, error)) continue;
+    if (lockedElsewhere(aside)) throw busyReplacing(dir);
+    fs::rename(aside, dir, error);
+    return;
   }
 }
 
@@ -212,6 +237,13 @@ FolderLock::FolderLock(const fs::path& dir, const std::string& busy) {
   throw ResultsFolderError(quoted(dir) + ": replaced again and again while being locked");
 }
 
+bool FolderLock::names(const fs::path& dir) const {
+  struct stat locked {};
+  struct stat named {};
+  return fd_ >= 0 && ::fstat(fd_, &locked) == 0 && ::stat(dir.c_str(), &named) == 0 &&
+         locked.st_dev == named.st_dev && locked.st_ino == named.st_ino;
+}
+
 FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -233,6 +265,11 @@ ResultsFolder::ResultsFolder(fs::path dir) : dir_(std::move(dir)) {
   locks_.emplace_back(dir_,
                       "another `surfscout run` is writing into this folder; wait for it "
                       "or pass another --out");
+  // A run between replaceByRenames' two renames has moved the folder it
+  // holds aside: the one locked here is not the result's.
+  for (const fs::path& aside : earlierResults(dir_)) {
+    if (lockedElsewhere(aside)) throw busyReplacing(dir_);
+  }
   if (fs::exists(dir_ / kMetrics, error) && ::access(dir_.parent_path().c_str(), W_OK | X_OK)) {
     throw ResultsFolderError(quoted(dir_) + ": holds a result, and its parent folder '" +
                              dir_.parent_path().string() +
@@ -247,7 +284,8 @@ ResultsFolder::ResultsFolder(fs::path dir) : dir_(std::move(dir)) {
 }
 
 ResultsFolder::~ResultsFolder() {
-  if (!created_ || written_) return;
+  // A folder this claim made, unless another run's result has taken its name.
+  if (!created_ || written_ || locks_.empty() || !locks_.front().names(dir_)) return;
   std::error_code error;
   fs::remove(dir_ / kMarker, error);
   fs::remove(dir_, error);  // only when empty: nothing else is ever removed here

@@ -285,17 +285,18 @@ class WarmStartIsNeverBeaten : public TourSolverSuite {
   void TestBody() override {
     auto solver = make();
     std::vector<std::pair<std::string, TourProblem>> cases;
-    for (const Variant& v : {Variant{true, false, false}, Variant{false, true, true}}) {
-      TourProblem problem = randomPoints(300, 13);
-      problem.closed = v.closed;
-      if (v.fix_start) problem.start = 10;
-      if (v.fix_end) problem.end = 20;
-      cases.emplace_back(v.name(), std::move(problem));
+    for (const Variant& v : allVariants()) {
+      TourProblem points = randomPoints(300, 13);
+      TourProblem clustered = randomClusters(60, 8);
+      for (TourProblem* problem : {&points, &clustered}) {
+        problem->closed = v.closed;
+        const bool tsp = problem->clusters.empty();
+        if (v.fix_start) problem->start = tsp ? 10 : problem->clusters[0].front();
+        if (v.fix_end) problem->end = tsp ? 20 : problem->clusters[1].front();
+      }
+      cases.emplace_back(v.name(), std::move(points));
+      cases.emplace_back("clusters, " + v.name(), std::move(clustered));
     }
-    TourProblem clustered = randomClusters(60, 8);
-    clustered.start = clustered.clusters[0].front();
-    clustered.end = clustered.clusters[1].front();
-    cases.emplace_back("clusters, open+start+end", std::move(clustered));
     for (auto& [name, problem] : cases) {
       const TourResult good = solver->solve(problem, kBudgetS);
       // A TSP-only solver's refusal is ValidClusterTourForEveryVariant's to report.
@@ -306,7 +307,8 @@ class WarmStartIsNeverBeaten : public TourSolverSuite {
         const std::string what = name + ", budget " + std::to_string(budget_s) + " s";
         const TourResult result = solver->solve(problem, budget_s);
         expectValid(problem, result, what);
-        EXPECT_LE(result.cost, good.cost + 1e-9 * (1 + good.cost)) << what;
+        // Kicks may drift along plateaus by improvementTolerance each.
+        EXPECT_LE(result.cost, good.cost + 1e-7 * (1 + good.cost)) << what;
       }
     }
   }

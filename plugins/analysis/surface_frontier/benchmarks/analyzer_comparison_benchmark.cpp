@@ -2,8 +2,9 @@
 // surfaces a run had as it went. From a run folder it replays the run: the
 // scene, sensor, surface model and robot of its config.resolved.yaml, one
 // frame rendered and integrated per row of trajectory.csv (the poses the run
-// captured from; where a segment was aborted the run captured twice, so
-// weights may differ by one in places). At SNAPSHOTS rows evenly spaced in
+// captured from, rounded to 1 mm and 1e-4 rad; where a segment was aborted
+// the run captured twice, so weights may differ by one in places, and with
+// depth noise every later frame's noise differs). At SNAPSHOTS rows evenly spaced in
 // time it extracts the 16 m cube around the robot (SBE's local_region_m,
 // clipped to the box) and analyses it with both analyzers at their defaults,
 // one thread. Prints per snapshot and as medians: the CPU time of each call,
@@ -36,7 +37,6 @@
 namespace surfscout {
 namespace {
 
-constexpr double kModelVoxel_m = 0.03125;
 constexpr double kRegion_m = 16.0;
 constexpr double kClusterDistance_m = 1.0;
 
@@ -112,13 +112,13 @@ struct Comparison {
 };
 
 Comparison compareAt(const std::vector<SurfacePoint>& input, const Aabb& region_W,
-                     SurfaceAnalyzer& poisson, SurfaceAnalyzer& frontier) {
+                     double model_voxel_m, SurfaceAnalyzer& poisson, SurfaceAnalyzer& frontier) {
   Comparison c;
   double start = cpuSeconds();
-  const SurfaceAnalysis a = poisson.analyze(input, region_W, kModelVoxel_m);
+  const SurfaceAnalysis a = poisson.analyze(input, region_W, model_voxel_m);
   c.poisson_s = cpuSeconds() - start;
   start = cpuSeconds();
-  const SurfaceAnalysis b = frontier.analyze(input, region_W, kModelVoxel_m);
+  const SurfaceAnalysis b = frontier.analyze(input, region_W, model_voxel_m);
   c.frontier_s = cpuSeconds() - start;
   c.poisson_near = shareNear(a.low_confidence, b.low_confidence);
   c.frontier_near = shareNear(b.low_confidence, a.low_confidence);
@@ -142,6 +142,8 @@ int compare(const std::filesystem::path& run, int snapshots) {
       loadConfig(run / "config.resolved.yaml", {}, experimentSchema(), host);
   Replay replay = replayOf(config, host.registry());
   const std::vector<Pose4> trajectory = readPoses(run / "trajectory.csv");
+  if (trajectory.empty())
+    throw std::runtime_error((run / "trajectory.csv").string() + ": no poses");
   std::printf("%s: %zu frames replayed, %d snapshots, regions of %.0f m\n", run.c_str(),
               trajectory.size(), snapshots, kRegion_m);
   std::vector<double> poisson_s, frontier_s, ratios, frontier_near, poisson_near;
@@ -157,7 +159,8 @@ int compare(const std::filesystem::path& run, int snapshots) {
         Aabb{q - Vec3::Constant(kRegion_m / 2), q + Vec3::Constant(kRegion_m / 2)}.intersection(
             replay.scene.box_W);
     const std::vector<SurfacePoint> input = replay.surface->extract(region_W);
-    const Comparison c = compareAt(input, region_W, *poisson, *frontier);
+    const Comparison c =
+        compareAt(input, region_W, replay.surface->resolution(), *poisson, *frontier);
     poisson_s.push_back(c.poisson_s);
     frontier_s.push_back(c.frontier_s);
     ratios.push_back(c.poisson_s / std::max(c.frontier_s, 1e-6));

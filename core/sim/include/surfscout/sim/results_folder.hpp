@@ -73,6 +73,9 @@ class FolderLock {
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
+  /// Whether `dir` still names the folder locked (a rename may have moved it).
+  bool names(const std::filesystem::path& dir) const;
+
  private:
   int fd_ = -1;
 };

@@ -64,8 +64,8 @@ struct TourProblem {
   std::optional<int> end;    // fixed last node (open path)
   bool closed = false;       // return to the first node
   /// A valid tour of this problem (checkTour) to improve on; empty: none. The
-  /// result costs no more than it (tourCost); an invalid one makes the
-  /// problem ill-formed (kInvalid).
+  /// result costs no more than it (tourCost; up to improvementTolerance per
+  /// accepted move); an invalid one makes the problem ill-formed (kInvalid).
   std::vector<int> initial_order;
   /// Lets refining solvers move the configurations; ignored by the others.
   std::optional<ViewRefinement> refinement;
