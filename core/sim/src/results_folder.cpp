@@ -97,16 +97,27 @@ bool lockedElsewhere(const fs::path& folder) {
   }
 }
 
-/// Removes what killed runs left: the folders named `prefix` + six
-/// characters that no live run holds locked.
-void removeStagingLeftovers(const fs::path& folder, const std::string& prefix) {
+/// The entries of `folder` named as makeStaging names them: `prefix` and
+/// mkdtemp's six characters.
+std::vector<fs::path> stagingNamed(const fs::path& folder, const std::string& prefix) {
+  std::vector<fs::path> found;
   std::error_code error;
   for (const auto& entry : fs::directory_iterator(folder, error)) {
     const std::string name = entry.path().filename().string();
     if (name.size() == prefix.size() + kTemplateChars && name.starts_with(prefix) &&
-        name.find('.', prefix.size()) == std::string::npos && !lockedElsewhere(entry.path())) {
-      fs::remove_all(entry.path(), error);
+        name.find('.', prefix.size()) == std::string::npos) {
+      found.push_back(entry.path());
     }
+  }
+  return found;
+}
+
+/// Removes what killed runs left: the staging-named folders no live run
+/// holds locked.
+void removeStagingLeftovers(const fs::path& folder, const std::string& prefix) {
+  std::error_code error;
+  for (const fs::path& leftover : stagingNamed(folder, prefix)) {
+    if (!lockedElsewhere(leftover)) fs::remove_all(leftover, error);
   }
 }
 
@@ -120,16 +131,10 @@ std::string siblingEarlierPrefix(const fs::path& dir) {
 
 /// The earlier results replaceByRenames has set aside beside `dir`.
 std::vector<fs::path> earlierResults(const fs::path& dir) {
-  std::vector<fs::path> found;
+  std::vector<fs::path> found = stagingNamed(dir.parent_path(), siblingEarlierPrefix(dir));
   std::error_code error;
-  const std::string prefix = siblingEarlierPrefix(dir);
-  for (const auto& entry : fs::directory_iterator(dir.parent_path(), error)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() == prefix.size() + kTemplateChars && name.starts_with(prefix) &&
-        !fs::is_symlink(entry.symlink_status(error))) {
-      found.push_back(entry.path());
-    }
-  }
+  std::erase_if(found,
+                [&](const fs::path& p) { return fs::is_symlink(fs::symlink_status(p, error)); });
   return found;
 }
 

@@ -257,6 +257,8 @@ class NeverWorseThanNearestNeighbour : public TourSolverSuite {
   }
 };
 
+/// Each ill-formed problem is kInvalid with a message saying what is wrong
+/// (an empty `says`: any message).
 class InvalidProblemsAreReported : public TourSolverSuite {
  public:
   using TourSolverSuite::TourSolverSuite;
@@ -268,10 +270,22 @@ class InvalidProblemsAreReported : public TourSolverSuite {
     overlapping.clusters = {{0, 1}, {1, 2, 3, 4}};
     TourProblem uncovered = randomPoints(5, 7);
     uncovered.clusters = {{0, 1}, {2, 3}};
-    for (const auto* problem : {&out_of_range, &overlapping, &uncovered}) {
+    TourProblem repeated = randomPoints(6, 7);
+    repeated.initial_order = {0, 1, 2, 3, 4, 4};
+    TourProblem wrong_start = randomPoints(6, 7);
+    wrong_start.start = 5;
+    wrong_start.initial_order = {0, 1, 2, 3, 4, 5};
+    const std::vector<std::pair<const TourProblem*, std::string>> cases = {
+        {&out_of_range, ""},
+        {&overlapping, ""},
+        {&uncovered, ""},
+        {&repeated, "initial_order"},
+        {&wrong_start, "initial_order"}};
+    for (const auto& [problem, says] : cases) {
       const TourResult result = solver->solve(*problem, kBudgetS);
       EXPECT_EQ(result.status, TourStatus::kInvalid);
       EXPECT_FALSE(result.message.empty());
+      EXPECT_NE(result.message.find(says), std::string::npos) << result.message;
     }
   }
 };
@@ -314,24 +328,6 @@ class WarmStartIsNeverBeaten : public TourSolverSuite {
   }
 };
 
-class InvalidInitialOrderIsReported : public TourSolverSuite {
- public:
-  using TourSolverSuite::TourSolverSuite;
-  void TestBody() override {
-    auto solver = make();
-    TourProblem repeated = randomPoints(6, 7);
-    repeated.initial_order = {0, 1, 2, 3, 4, 4};
-    TourProblem wrong_start = randomPoints(6, 7);
-    wrong_start.start = 5;
-    wrong_start.initial_order = {0, 1, 2, 3, 4, 5};
-    for (const auto* problem : {&repeated, &wrong_start}) {
-      const TourResult result = solver->solve(*problem, kBudgetS);
-      EXPECT_EQ(result.status, TourStatus::kInvalid);
-      EXPECT_NE(result.message.find("initial_order"), std::string::npos) << result.message;
-    }
-  }
-};
-
 class LifecycleIsEnforced : public TourSolverSuite {
  public:
   using TourSolverSuite::TourSolverSuite;
@@ -363,7 +359,6 @@ void registerTourSolverSuite(const Registry& registry, const PluginInfo& info) {
   add<NeverWorseThanNearestNeighbour>(registry, info.name, "NeverWorseThanNearestNeighbour");
   add<InvalidProblemsAreReported>(registry, info.name, "InvalidProblemsAreReported");
   add<WarmStartIsNeverBeaten>(registry, info.name, "WarmStartIsNeverBeaten");
-  add<InvalidInitialOrderIsReported>(registry, info.name, "InvalidInitialOrderIsReported");
   add<LifecycleIsEnforced>(registry, info.name, "LifecycleIsEnforced");
 }
 
