@@ -364,23 +364,41 @@ def plot_histogram(scene, groups, assets, name):
     return save(fig, assets, name)
 
 
+def cpu_split(metrics):
+    """(run-loop modules, parts of planning) of cpu_time_s: the planner.* entries
+    are parts of 'planning', so they are split off rather than drawn beside it,
+    with what they do not account for as 'other'."""
+    cpu = metrics["cpu_time_s"]
+    modules = {k: v for k, v in cpu.items() if not k.startswith("planner.")}
+    parts = {k[len("planner."):]: v for k, v in cpu.items() if k.startswith("planner.")}
+    if parts:
+        parts["other"] = max(0.0, modules.get("planning", 0.0) - sum(parts.values()))
+    return modules, parts
+
+
 def plot_cpu(scene, groups, assets, name):
-    """CPU seconds per module, mean over seeds; planner.* are parts of 'planning'."""
-    modules = sorted({m for runs in groups.values() for r in runs for m in r.metrics["cpu_time_s"]})
-    fig, ax = plt.subplots(figsize=(7, 0.5 + 0.32 * len(modules) * max(1, len(groups) / 2)),
-                           constrained_layout=True)
+    """CPU seconds per run-loop module and, beside them, 'planning' split into
+    the planner's parts; means over seeds."""
+    split = {g: [cpu_split(r.metrics) for r in runs] for g, runs in groups.items()}
+    panels = [("run loop", 0), ("planning, by part", 1)]
+    rows = [sorted({m for runs in split.values() for s in runs for m in s[i]}) for _, i in panels]
+    shown = [(title, i, names) for (title, i), names in zip(panels, rows) if names]
+    tallest = max(len(names) for _, _, names in shown)
+    fig, axes = plt.subplots(1, len(shown), squeeze=False, constrained_layout=True,
+                             figsize=(5.5 * len(shown), 0.7 + 0.32 * tallest * max(1, len(groups) / 2)))
     colors = group_colors(groups)
     height = 0.8 / len(groups)
-    for i, (group, runs) in enumerate(groups.items()):
-        seconds = [np.mean([r.metrics["cpu_time_s"].get(m, 0.0) for r in runs]) for m in modules]
-        y = np.arange(len(modules)) + (i - (len(groups) - 1) / 2) * height
-        ax.barh(y, seconds, height=height, color=colors[group], label=group)
-    ax.set_yticks(np.arange(len(modules)), modules, fontsize=8)
-    ax.invert_yaxis()
-    ax.set_xlabel("CPU time [s]")
-    ax.set_title(f"{scene}: CPU time per module")
-    ax.grid(axis="x", alpha=0.3)
-    ax.legend(fontsize=8)
+    for ax, (title, i, names) in zip(axes[0], shown):
+        for j, (group, runs) in enumerate(split.items()):
+            seconds = [np.mean([s[i].get(m, 0.0) for s in runs]) for m in names]
+            y = np.arange(len(names)) + (j - (len(groups) - 1) / 2) * height
+            ax.barh(y, seconds, height=height, color=colors[group], label=group)
+        ax.set_yticks(np.arange(len(names)), names, fontsize=8)
+        ax.invert_yaxis()
+        ax.set_xlabel("CPU time [s]")
+        ax.set_title(f"{scene}: {title}")
+        ax.grid(axis="x", alpha=0.3)
+    axes[0][0].legend(fontsize=8)
     return save(fig, assets, name)
 
 
@@ -504,7 +522,8 @@ def main(argv):
         plots = [
             figure(plot_coverage(scene, groups, assets, f"coverage_{s}.png"), f"{scene}: coverage over time"),
             figure(plot_histogram(scene, groups, assets, f"confidence_{s}.png"), f"{scene}: confidence histogram"),
-            figure(plot_cpu(scene, groups, assets, f"cpu_{s}.png"), f"{scene}: CPU time per module"),
+            figure(plot_cpu(scene, groups, assets, f"cpu_{s}.png"),
+                   f"{scene}: CPU time per module, and planning by part"),
             figure(plot_progress(scene, groups, assets, f"progress_{s}.png"),
                    f"{scene}: observable coverage against time and path length"),
         ]

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every planner end to end on the quick scene: the same seed flies the same
-# trajectory byte for byte, no audited collisions, an honest termination, and
-# the planner's own figures in metrics.json.
+# trajectory byte for byte, with two integration threads and with one; no
+# audited collisions, an honest termination, and the planner's own figures in
+# metrics.json.
 # Usage: planner_run_test.sh PLANNER BIN SRC [MIN_COVERAGE]
 set -uo pipefail
 planner=$1
@@ -16,12 +17,17 @@ config="$src/configs/quick_$planner.yaml"
 [ -f "$config" ] || fail "no config $config"
 # Run to the planner's own done rule (no explored-fraction stop), as the demo
 # does, so the surface part has time to act; 900 s simulated bounds the run.
+# Run b integrates on one thread instead of the default two: the same seed
+# must fly the same trajectory with any number of threads.
 for r in a b; do
-  "$bin" run "$config" --seed 2 --out "$work/$r" --no-progress \
+  threads=2
+  [ "$r" = b ] && threads=1
+  "$bin" run "$config" --seed 2 --out "$work/$r" --no-progress --set surface.threads=$threads \
     --set run.stop_explored_fraction=1.0 --set run.max_time_s=900 > "$work/$r.log" 2>&1 \
     || { cat "$work/$r.log"; fail "run $r exited non-zero"; }
 done
-cmp "$work/a/trajectory.csv" "$work/b/trajectory.csv" || fail "same seed, different trajectory"
+cmp "$work/a/trajectory.csv" "$work/b/trajectory.csv" \
+  || fail "same seed, different trajectory with 2 and 1 integration threads"
 python3 - "$work/a/metrics.json" "$planner" "$min_coverage" <<'PY' || exit 1
 import json, sys
 m, planner, min_coverage = json.load(open(sys.argv[1])), sys.argv[2], float(sys.argv[3])
