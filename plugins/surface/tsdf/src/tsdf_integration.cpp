@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -70,12 +71,23 @@ class PreparedFrame {
         depth_step_per_m_(static_cast<float>(std::sqrt(2.0) * std::tan(kMaxSlopeIncidence_rad) /
                                              std::min(frame.intrinsics.fx, frame.intrinsics.fy))),
         depth_(frame.depth_m.size()),
-        inverse_depth_(frame.depth_m.size()) {
+        inverse_depth_(frame.depth_m.size()),
+        smooth_(frame.depth_m.size(), 0) {
     const auto max_range = static_cast<float>(config.max_integration_range_m);
     for (std::size_t i = 0; i < depth_.size(); ++i) {
       const float d = frame.depth_m[i];
       depth_[i] = (std::isfinite(d) && d > 0 && d <= max_range) ? d : kInvalidDepth;
       inverse_depth_[i] = 1.0f / depth_[i];
+    }
+    for (int v0 = 0; v0 + 1 < height; ++v0) {
+      for (int u0 = 0; u0 + 1 < width; ++u0) {
+        const std::size_t i00 = index(u0, v0), i01 = i00 + static_cast<std::size_t>(width);
+        const float lo = std::min(std::min(depth_[i00], depth_[i00 + 1]),
+                                  std::min(depth_[i01], depth_[i01 + 1]));
+        const float hi = std::max(std::max(depth_[i00], depth_[i00 + 1]),
+                                  std::max(depth_[i01], depth_[i01 + 1]));
+        smooth_[i00] = lo != kInvalidDepth && hi - lo <= maxDepthStep(lo);
+      }
     }
   }
 
@@ -92,9 +104,10 @@ class PreparedFrame {
 
   /// The depth seen at image point (uf, vf), with uf in [-0.5, width - 0.5)
   /// and vf likewise, or kInvalidDepth. Inside a 2x2 block of valid pixels of
-  /// one surface it interpolates inverse depth bilinearly (exact on planes,
-  /// whose inverse depth is affine in the image), elsewhere it takes the
-  /// nearest pixel (occlusion boundaries, holes, the image border).
+  /// one surface (smooth_, decided once per frame rather than per voxel) it
+  /// interpolates inverse depth bilinearly (exact on planes, whose inverse
+  /// depth is affine in the image), elsewhere it takes the nearest pixel
+  /// (occlusion boundaries, holes, the image border).
   float depthAt(float uf, float vf) const {
     // uf, vf >= -0.5, so truncating uf + 1 floors: cheaper than a call to
     // floorf, which baseline x86-64 (no SSE4.1 round) cannot inline.
@@ -102,11 +115,7 @@ class PreparedFrame {
     const int v0 = static_cast<int>(vf + 1.0f) - 1;
     if (u0 >= 0 && v0 >= 0 && u0 + 1 < width && v0 + 1 < height) {
       const std::size_t i00 = index(u0, v0), i01 = i00 + static_cast<std::size_t>(width);
-      const float lo =
-          std::min(std::min(depth_[i00], depth_[i00 + 1]), std::min(depth_[i01], depth_[i01 + 1]));
-      const float hi =
-          std::max(std::max(depth_[i00], depth_[i00 + 1]), std::max(depth_[i01], depth_[i01 + 1]));
-      if (lo != kInvalidDepth && hi - lo <= maxDepthStep(lo)) {
+      if (smooth_[i00]) {
         const float fu = uf - static_cast<float>(u0), fv = vf - static_cast<float>(v0);
         const float inverse =
             (1 - fv) * ((1 - fu) * inverse_depth_[i00] + fu * inverse_depth_[i00 + 1]) +
@@ -127,6 +136,9 @@ class PreparedFrame {
 
   float depth_step_per_m_;
   std::vector<float> depth_, inverse_depth_;
+  /// smooth_[index(u0, v0)]: pixels (u0..u0+1, v0..v0+1) are valid and of
+  /// one surface, so depth is interpolated between them.
+  std::vector<std::uint8_t> smooth_;
 };
 
 struct BlockRange {
@@ -277,36 +289,68 @@ class VoxelProjector {
     }
     const Vec3 origin_W = (Vec3(g0.x, g0.y, g0.z) + Vec3::Constant(0.5)) * voxel_m_;
     const Eigen::Vector3f origin_C = (T_C_W_ * origin_W).cast<float>();
-    const float u_end = static_cast<float>(frame_.width) - 0.5f;
-    const float v_end = static_cast<float>(frame_.height) - 0.5f;
     std::size_t count = 0;
     for (int z = lo[2]; z <= hi[2]; ++z) {
       for (int y = lo[1]; y <= hi[1]; ++y) {
         const Eigen::Vector3f row_C =
             origin_C + static_cast<float>(z) * step_z_ + static_cast<float>(y) * step_y_;
-        for (int x = lo[0]; x <= hi[0]; ++x) {
-          const Eigen::Vector3f p_C = row_C + static_cast<float>(x) * step_x_;
-          if (!(p_C.z() > kMinProjectionDepth_m)) continue;
-          const float inv_z = 1.0f / p_C.z();
-          const float uf = frame_.fx * p_C.x() * inv_z + frame_.cx;
-          const float vf = frame_.fy * p_C.y() * inv_z + frame_.cy;
-          if (!(uf >= -0.5f && uf < u_end && vf >= -0.5f && vf < v_end)) continue;
-          const float measured = frame_.depthAt(uf, vf);
-          if (measured == kInvalidDepth) continue;
-          float sdf = (measured - p_C.z()) * p_C.norm() * inv_z;
-          if (sdf < -frame_.tau_behind) continue;  // hidden behind the surface
-          sdf = std::min(sdf, frame_.tau);
-          Voxel& voxel = block.voxels[linearIndex(x, y, z)];
-          voxel.distance = (voxel.distance * voxel.weight + sdf) / (voxel.weight + 1.0f);
-          voxel.weight = std::min(voxel.weight + 1.0f, max_weight_);
-          ++count;
-        }
+        count += integrateRow(projectRow(row_C), lo[0], hi[0], &block.voxels[linearIndex(0, y, z)]);
       }
     }
     return count;
   }
 
  private:
+  /// The camera-frame depth, image point and ray length of the voxels of one
+  /// block row (x = 0 .. kBlockSide - 1).
+  struct RowProjection {
+    std::array<float, kBlockSide> z, u, v, norm, inv_z;
+  };
+
+  /// Straight-line arithmetic over the whole row, so that the compiler
+  /// vectorises it (the divisions and square roots are most of a voxel's
+  /// cost); the same operations in the same order as one voxel at a time,
+  /// so the result is the same to the bit.
+  RowProjection projectRow(const Eigen::Vector3f& row_C) const {
+    RowProjection r;
+#pragma GCC unroll 1
+    for (int x = 0; x < kBlockSide; ++x) {
+      const float fx_index = static_cast<float>(x);
+      const float px = row_C.x() + fx_index * step_x_.x();
+      const float py = row_C.y() + fx_index * step_x_.y();
+      const float pz = row_C.z() + fx_index * step_x_.z();
+      const float inv_z = 1.0f / pz;
+      r.z[x] = pz;
+      r.inv_z[x] = inv_z;
+      r.u[x] = frame_.fx * px * inv_z + frame_.cx;
+      r.v[x] = frame_.fy * py * inv_z + frame_.cy;
+      r.norm[x] = std::sqrt(px * px + (py * py + pz * pz));  // Eigen's norm() sums so
+    }
+    return r;
+  }
+
+  /// Updates voxels x_lo .. x_hi of a row starting at `row`; returns how many.
+  std::size_t integrateRow(const RowProjection& r, int x_lo, int x_hi, Voxel* row) const {
+    const float u_end = static_cast<float>(frame_.width) - 0.5f;
+    const float v_end = static_cast<float>(frame_.height) - 0.5f;
+    std::size_t count = 0;
+    for (int x = x_lo; x <= x_hi; ++x) {
+      if (!(r.z[x] > kMinProjectionDepth_m)) continue;
+      const float uf = r.u[x], vf = r.v[x];
+      if (!(uf >= -0.5f && uf < u_end && vf >= -0.5f && vf < v_end)) continue;
+      const float measured = frame_.depthAt(uf, vf);
+      if (measured == kInvalidDepth) continue;
+      float sdf = (measured - r.z[x]) * r.norm[x] * r.inv_z[x];
+      if (sdf < -frame_.tau_behind) continue;  // hidden behind the surface
+      sdf = std::min(sdf, frame_.tau);
+      Voxel& voxel = row[x];
+      voxel.distance = (voxel.distance * voxel.weight + sdf) / (voxel.weight + 1.0f);
+      voxel.weight = std::min(voxel.weight + 1.0f, max_weight_);
+      ++count;
+    }
+    return count;
+  }
+
   const PreparedFrame& frame_;  // not owned; outlives this
   Transform T_C_W_;
   double voxel_m_;
