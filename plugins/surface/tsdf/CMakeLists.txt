@@ -4,9 +4,12 @@ set(TSDF_VOLUME_SOURCES src/tsdf_volume.cpp src/tsdf_integration.cpp src/tsdf_ex
     src/tsdf_mesh.cpp)
 surfscout_add_plugin(surfscout_tsdf
   SOURCES ${TSDF_VOLUME_SOURCES} src/tsdf_surface_model.cpp)
-# The voxel projection's square roots vectorise only when they need not set
-# errno (nothing reads it); the results are the same to the bit.
-set_source_files_properties(src/tsdf_integration.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The voxel loops vectorise only when a square root need not set errno and a
+# floating-point operation may run where its result is then discarded (no
+# trap is ever enabled, and nothing reads errno); the results are the same to
+# the bit.
+set_source_files_properties(src/tsdf_integration.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 if(SURFSCOUT_BUILD_TESTS)
   surfscout_add_gtest(tsdf_test SOURCES tests/tsdf_test.cpp

@@ -330,25 +330,37 @@ class VoxelProjector {
   }
 
   /// Updates voxels x_lo .. x_hi of a row starting at `row`; returns how many.
+  /// The depth lookups are gathers, one voxel at a time; the update after
+  /// them is straight-line again (a voxel left alone is written back as it
+  /// was), so that it vectorises like projectRow.
   std::size_t integrateRow(const RowProjection& r, int x_lo, int x_hi, Voxel* row) const {
     const float u_end = static_cast<float>(frame_.width) - 0.5f;
     const float v_end = static_cast<float>(frame_.height) - 0.5f;
-    std::size_t count = 0;
+    std::array<float, kBlockSide> measured;
+    measured.fill(kInvalidDepth);
     for (int x = x_lo; x <= x_hi; ++x) {
-      if (!(r.z[x] > kMinProjectionDepth_m)) continue;
       const float uf = r.u[x], vf = r.v[x];
-      if (!(uf >= -0.5f && uf < u_end && vf >= -0.5f && vf < v_end)) continue;
-      const float measured = frame_.depthAt(uf, vf);
-      if (measured == kInvalidDepth) continue;
-      float sdf = (measured - r.z[x]) * r.norm[x] * r.inv_z[x];
-      if (sdf < -frame_.tau_behind) continue;  // hidden behind the surface
-      sdf = std::min(sdf, frame_.tau);
-      Voxel& voxel = row[x];
-      voxel.distance = (voxel.distance * voxel.weight + sdf) / (voxel.weight + 1.0f);
-      voxel.weight = std::min(voxel.weight + 1.0f, max_weight_);
-      ++count;
+      if (r.z[x] > kMinProjectionDepth_m && uf >= -0.5f && uf < u_end && vf >= -0.5f &&
+          vf < v_end) {
+        measured[x] = frame_.depthAt(uf, vf);
+      }
     }
-    return count;
+    int count = 0;
+#pragma GCC unroll 1
+    for (int x = 0; x < kBlockSide; ++x) {
+      const float sdf = (measured[x] - r.z[x]) * r.norm[x] * r.inv_z[x];
+      // Not where nothing was measured, nor hidden behind the surface (a
+      // measured voxel lies in front of the camera, so its sdf is a number).
+      const bool update = (measured[x] != kInvalidDepth) & (sdf >= -frame_.tau_behind);
+      const float clamped = std::min(sdf, frame_.tau);
+      const float d = row[x].distance, w = row[x].weight;
+      const float new_d = (d * w + clamped) / (w + 1.0f);
+      const float new_w = std::min(w + 1.0f, max_weight_);
+      row[x].distance = update ? new_d : d;
+      row[x].weight = update ? new_w : w;
+      count += update ? 1 : 0;
+    }
+    return static_cast<std::size_t>(count);
   }
 
   const PreparedFrame& frame_;  // not owned; outlives this
