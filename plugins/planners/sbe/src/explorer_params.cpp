@@ -89,7 +89,11 @@ void addSectorParams(ParamSpecs& specs) {
       .boolean("visit_passed_sectors", false,
                "Every sector the robot has been in at a waypoint counts as visited (the paper's "
                "'already passed sectors'); false = only the sector holding it when a goal is "
-               "chosen");
+               "chosen")
+      .boolean("layer_by_layer", false,
+               "The sector tour visits every sector of the robot's layer (sectors of one height "
+               "band) before it changes layers, as a facade survey flies its passes (false = the "
+               "paper's shortest tour, which climbs wherever the next sector is nearest)");
 }
 
 /// The keys of the surface part (IV.C, IV.D 1-3), `sbe` only.
@@ -180,6 +184,7 @@ ExplorerOptions explorerOptions(const ParamSet& p, bool with_sectors, bool with_
     o.global_min_gain_m3 = p.getDouble("global_min_gain_m3");
     o.structure_first = p.getBool("structure_first");
     o.visit_passed_sectors = p.getBool("visit_passed_sectors");
+    o.layer_by_layer = p.getBool("layer_by_layer");
   }
   o.use_surface = with_surface && p.getBool("use_surface_part");
   if (with_surface) {

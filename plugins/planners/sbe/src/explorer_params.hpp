@@ -28,6 +28,7 @@ struct ExplorerOptions {
   double surface_gain_m3_per_point = 0.5;
   bool structure_first = true;             // sectors with mapped structure lead the order
   bool visit_passed_sectors = false;       // visited = held the robot at any waypoint
+  bool layer_by_layer = false;             // the sector tour finishes a layer before the next
   bool drop_free_tentative_points = true;  // P_surf keeps no point the map knows is free
   int surface_goal_clusters = 20;
   int surface_goal_samples = 3;

@@ -275,6 +275,33 @@ std::vector<std::vector<double>> sectorDistances(const SectorGraph& graph) {
   return distances;
 }
 
+std::vector<std::vector<double>> layerMajorDistances(
+    const std::vector<std::vector<double>>& distances, const std::vector<Sector>& sectors,
+    double sector_height_m, double layer_change_cost_m) {
+  if (distances.size() != sectors.size()) {
+    throw std::invalid_argument("layerMajorDistances: " + std::to_string(distances.size()) +
+                                " rows of distances for " + std::to_string(sectors.size()) +
+                                " sectors");
+  }
+  if (!(sector_height_m > 0) || !(layer_change_cost_m > 0)) {
+    throw std::invalid_argument(
+        "layerMajorDistances: sector_height_m = " + std::to_string(sector_height_m) +
+        " and layer_change_cost_m = " + std::to_string(layer_change_cost_m) + " must be positive");
+  }
+  std::vector<std::vector<double>> out = distances;
+  for (std::size_t i = 0; i < sectors.size(); ++i) {
+    if (out[i].size() != sectors.size()) {
+      throw std::invalid_argument("layerMajorDistances: the distance matrix is not square");
+    }
+    for (std::size_t j = 0; j < sectors.size(); ++j) {
+      const double layers = std::round(
+          std::abs(sectors[i].box_W.min.z() - sectors[j].box_W.min.z()) / sector_height_m);
+      out[i][j] += layers * layer_change_cost_m;
+    }
+  }
+  return out;
+}
+
 std::vector<int> sectorOrder(int current_sector, const std::vector<int>& unvisited,
                              const std::vector<std::vector<double>>& distances, TourSolver& solver,
                              double budget_s) {

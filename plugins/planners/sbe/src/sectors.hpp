@@ -79,6 +79,19 @@ SectorGraph buildSectorGraph(const VolumetricMap& map, const std::vector<Sector>
 /// path joins them.
 std::vector<std::vector<double>> sectorDistances(const SectorGraph& graph);
 
+/// Tour costs that finish a layer of sectors before the next: `distances` plus
+/// layer_change_cost_m for each layer of sector height between the two
+/// sectors' boxes (a layer is the sectors of one min corner z). An open
+/// Hamiltonian path over them visits every sector of its start's layer
+/// first, then the next layer, and so on: a façade survey's passes, low walls
+/// with the robot low, rather than a tour that climbs to wherever the next
+/// sector is nearest (5 m up against 10 m across for the paper's sectors).
+/// Infinite distances stay infinite. Throws std::invalid_argument when the
+/// matrix does not match `sectors` or the height or cost is not positive.
+std::vector<std::vector<double>> layerMajorDistances(
+    const std::vector<std::vector<double>>& distances, const std::vector<Sector>& sectors,
+    double sector_height_m, double layer_change_cost_m);
+
 /// Cost of an unreachable pair in the sector tour (the solvers need finite
 /// costs): such sectors are visited last.
 inline constexpr double kUnreachableSectorCostM = 1e6;

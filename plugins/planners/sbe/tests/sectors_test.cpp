@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 #include "surfscout/host/config.hpp"
@@ -229,6 +232,42 @@ TEST_F(SectorOrder, UnreachableSectorsComeLast) {
     if (i != 1) d[1][i] = d[i][1] = kInf;
   }
   EXPECT_EQ(sectorOrder(0, {1, 2, 3}, d, *solver, 1.0), (std::vector<int>{2, 3, 1}));
+}
+
+TEST_F(SectorOrder, LayerByLayerFinishesTheRobotsLayerFirst) {
+  // Two layers of three sectors, 10 m apart across and 5 m up: the shortest
+  // open path from sector 0 zigzags up and down (35 m), the layer-major one
+  // flies the bottom layer out first and comes back along the top (45 m).
+  const auto sectors = makeSectors(Aabb{Vec3(0, 0, 0), Vec3(30, 10, 10)}, Vec3(10, 10, 5));
+  ASSERT_EQ(sectors.size(), 6u);
+  std::vector<std::vector<double>> d(6, std::vector<double>(6));
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      const Vec3 a = 0.5 * (sectors[i].box_W.min + sectors[i].box_W.max);
+      const Vec3 b = 0.5 * (sectors[j].box_W.min + sectors[j].box_W.max);
+      d[i][j] = (a - b).norm();
+    }
+  }
+  d[0][2] = d[2][0] = std::numeric_limits<double>::infinity();  // stays unreachable
+  const auto layered = layerMajorDistances(d, sectors, 5.0, 1e4);
+  EXPECT_DOUBLE_EQ(layered[0][1], 10.0);
+  EXPECT_DOUBLE_EQ(layered[0][3], 5.0 + 1e4);
+  EXPECT_DOUBLE_EQ(layered[1][5], d[1][5] + 1e4);
+  EXPECT_TRUE(std::isinf(layered[0][2]));
+  d[0][2] = d[2][0] = 20.0;
+  auto solver = make("two_opt");
+  const std::vector<int> all{1, 2, 3, 4, 5};
+  EXPECT_EQ(sectorOrder(0, all, d, *solver, 1.0).front(), 3);
+  EXPECT_EQ(sectorOrder(0, all, layerMajorDistances(d, sectors, 5.0, 1e4), *solver, 1.0),
+            (std::vector<int>{1, 2, 5, 4, 3}));
+  // From the top layer's middle: both of its other sectors before any below.
+  const auto from_top =
+      sectorOrder(4, {0, 1, 2, 3, 5}, layerMajorDistances(d, sectors, 5.0, 1e4), *solver, 1.0);
+  ASSERT_EQ(from_top.size(), 5u);
+  EXPECT_EQ(std::min(from_top[0], from_top[1]), 3);
+  EXPECT_EQ(std::max(from_top[0], from_top[1]), 5);
+  EXPECT_THROW(layerMajorDistances(d, sectors, 0.0, 1e4), std::invalid_argument);
+  EXPECT_THROW(layerMajorDistances(d, {sectors[0]}, 5.0, 1e4), std::invalid_argument);
 }
 
 TEST_F(SectorOrder, RejectsUnknownIds) {
