@@ -371,8 +371,9 @@ def cpu_split(metrics):
     cpu = metrics["cpu_time_s"]
     modules = {k: v for k, v in cpu.items() if not k.startswith("planner.")}
     parts = {k[len("planner."):]: v for k, v in cpu.items() if k.startswith("planner.")}
-    if parts:
-        parts["other"] = max(0.0, modules.get("planning", 0.0) - sum(parts.values()))
+    if "planning" in modules:
+        # A planner that reports no parts spent all of it in "other".
+        parts["other"] = parts.get("other", 0.0) + max(0.0, modules["planning"] - sum(parts.values()))
     return modules, parts
 
 
@@ -383,7 +384,9 @@ def plot_cpu(scene, groups, assets, name):
     panels = [("run loop", 0), ("planning, by part", 1)]
     rows = [sorted({m for runs in split.values() for s in runs for m in s[i]}) for _, i in panels]
     shown = [(title, i, names) for (title, i), names in zip(panels, rows) if names]
-    tallest = max(len(names) for _, _, names in shown)
+    if not shown:
+        shown = [("run loop (no CPU times recorded)", 0, [])]
+    tallest = max(1, max(len(names) for _, _, names in shown))
     fig, axes = plt.subplots(1, len(shown), squeeze=False, constrained_layout=True,
                              figsize=(5.5 * len(shown), 0.7 + 0.32 * tallest * max(1, len(groups) / 2)))
     colors = group_colors(groups)
@@ -398,7 +401,8 @@ def plot_cpu(scene, groups, assets, name):
         ax.set_xlabel("CPU time [s]")
         ax.set_title(f"{scene}: {title}")
         ax.grid(axis="x", alpha=0.3)
-    axes[0][0].legend(fontsize=8)
+    if any(names for _, _, names in shown):
+        axes[0][0].legend(fontsize=8)
     return save(fig, assets, name)
 
 

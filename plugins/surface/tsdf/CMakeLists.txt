@@ -4,10 +4,10 @@ set(TSDF_VOLUME_SOURCES src/tsdf_volume.cpp src/tsdf_integration.cpp src/tsdf_ex
     src/tsdf_mesh.cpp)
 surfscout_add_plugin(surfscout_tsdf
   SOURCES ${TSDF_VOLUME_SOURCES} src/tsdf_surface_model.cpp)
-# The voxel loops vectorise only when a square root need not set errno and a
-# floating-point operation may run where its result is then discarded (no
-# trap is ever enabled, and nothing reads errno); the results are the same to
-# the bit.
+# GCC vectorises the voxel loops only when a square root need not set errno
+# and, for the update's comparisons and selects, without -ftrapping-math.
+# Nothing reads errno and no floating-point trap is ever enabled, so the
+# results are the same to the bit.
 set_source_files_properties(src/tsdf_integration.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 

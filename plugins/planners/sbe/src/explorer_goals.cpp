@@ -124,18 +124,16 @@ InspectionExplorer::SectorPlan InspectionExplorer::planSectors(const Pose4& q_cu
   }
   if (plan.current >= 0 && !unvisited.empty()) {
     plan.distances = sectorDistances(graph);
-    // Larger than any tour within a layer, below kUnreachableSectorCostM.
-    constexpr double kLayerChangeCostM = 1e4;
     plan.order = sectorOrder(
         plan.current, unvisited,
-        options_.layer_by_layer ? layerMajorDistances(plan.distances, sectors_,
-                                                      options_.sector_size_m.z(), kLayerChangeCostM)
-                                : plan.distances,
+        options_.layer_by_layer ? layerMajorDistances(plan.distances, sectors_) : plan.distances,
         *tsp_, options_.tour_budget_s);
-    if (options_.structure_first) {
-      // Empty sectors (open sky above the structures) add volume, not
-      // surface: visited early they make the 90 % rule stop the run
-      // before the structures are seen.
+    // Empty sectors (open sky above the structures) add volume, not surface:
+    // visited early they make the 90 % rule stop the run before the
+    // structures are seen.
+    if (options_.structure_first && options_.layer_by_layer) {
+      structureFirstWithinLayers(plan.order, sectors_);
+    } else if (options_.structure_first) {
       std::stable_partition(plan.order.begin(), plan.order.end(),
                             [&](int s) { return sectors_[s].has_structure; });
     }

@@ -91,9 +91,10 @@ void addSectorParams(ParamSpecs& specs) {
                "'already passed sectors'); false = only the sector holding it when a goal is "
                "chosen")
       .boolean("layer_by_layer", false,
-               "The sector tour visits every sector of the robot's layer (sectors of one height "
-               "band) before it changes layers, as a facade survey flies its passes (false = the "
-               "paper's shortest tour, which climbs wherever the next sector is nearest)");
+               "The sector tour visits each layer (the sectors of one height band) in one run, "
+               "the robot's first, as a facade survey flies its passes; structure_first then "
+               "orders within each layer (false = the paper's shortest tour, which climbs "
+               "wherever the next sector is nearest)");
 }
 
 /// The keys of the surface part (IV.C, IV.D 1-3), `sbe` only.

@@ -276,30 +276,40 @@ std::vector<std::vector<double>> sectorDistances(const SectorGraph& graph) {
 }
 
 std::vector<std::vector<double>> layerMajorDistances(
-    const std::vector<std::vector<double>>& distances, const std::vector<Sector>& sectors,
-    double sector_height_m, double layer_change_cost_m) {
+    const std::vector<std::vector<double>>& distances, const std::vector<Sector>& sectors) {
   if (distances.size() != sectors.size()) {
     throw std::invalid_argument("layerMajorDistances: " + std::to_string(distances.size()) +
                                 " rows of distances for " + std::to_string(sectors.size()) +
                                 " sectors");
   }
-  if (!(sector_height_m > 0) || !(layer_change_cost_m > 0)) {
-    throw std::invalid_argument(
-        "layerMajorDistances: sector_height_m = " + std::to_string(sector_height_m) +
-        " and layer_change_cost_m = " + std::to_string(layer_change_cost_m) + " must be positive");
+  double change_cost_m = 1;
+  for (const auto& row : distances) {
+    if (row.size() != sectors.size()) {
+      throw std::invalid_argument("layerMajorDistances: the distance matrix is not square");
+    }
+    double longest = 0;
+    for (const double d : row) {
+      if (std::isfinite(d)) longest = std::max(longest, d);
+    }
+    change_cost_m += longest;
   }
   std::vector<std::vector<double>> out = distances;
   for (std::size_t i = 0; i < sectors.size(); ++i) {
-    if (out[i].size() != sectors.size()) {
-      throw std::invalid_argument("layerMajorDistances: the distance matrix is not square");
-    }
     for (std::size_t j = 0; j < sectors.size(); ++j) {
-      const double layers = std::round(
-          std::abs(sectors[i].box_W.min.z() - sectors[j].box_W.min.z()) / sector_height_m);
-      out[i][j] += layers * layer_change_cost_m;
+      if (sectors[i].box_W.min.z() != sectors[j].box_W.min.z()) out[i][j] += change_cost_m;
     }
   }
   return out;
+}
+
+void structureFirstWithinLayers(std::vector<int>& order, const std::vector<Sector>& sectors) {
+  const auto layer = [&](int id) { return sectors.at(static_cast<std::size_t>(id)).box_W.min.z(); };
+  for (auto run = order.begin(); run != order.end();) {
+    const auto end =
+        std::find_if(run, order.end(), [&](int id) { return layer(id) != layer(*run); });
+    std::stable_partition(run, end, [&](int id) { return sectors[id].has_structure; });
+    run = end;
+  }
 }
 
 std::vector<int> sectorOrder(int current_sector, const std::vector<int>& unvisited,

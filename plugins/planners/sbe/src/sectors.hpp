@@ -80,17 +80,23 @@ SectorGraph buildSectorGraph(const VolumetricMap& map, const std::vector<Sector>
 std::vector<std::vector<double>> sectorDistances(const SectorGraph& graph);
 
 /// Tour costs that finish a layer of sectors before the next: `distances` plus
-/// layer_change_cost_m for each layer of sector height between the two
-/// sectors' boxes (a layer is the sectors of one min corner z). An open
-/// Hamiltonian path over them visits every sector of its start's layer
-/// first, then the next layer, and so on: a façade survey's passes, low walls
-/// with the robot low, rather than a tour that climbs to wherever the next
-/// sector is nearest (5 m up against 10 m across for the paper's sectors).
-/// Infinite distances stay infinite. Throws std::invalid_argument when the
-/// matrix does not match `sectors` or the height or cost is not positive.
+/// a layer-change cost between sectors of different layers (a layer is the
+/// sectors of one min corner z). The cost is per change, not per layer
+/// crossed, and exceeds any open path through the finite distances (the sum
+/// over sectors of their longest finite distance), so that an open
+/// Hamiltonian path over them changes layers as rarely as it can and visits
+/// each layer in one run, the start's first: a façade survey's passes, low
+/// walls with the robot low, rather than a tour that climbs to wherever the
+/// next sector is nearest (5 m up against 10 m across for the paper's
+/// sectors). Infinite distances stay infinite. Throws std::invalid_argument
+/// when the matrix does not match `sectors`.
 std::vector<std::vector<double>> layerMajorDistances(
-    const std::vector<std::vector<double>>& distances, const std::vector<Sector>& sectors,
-    double sector_height_m, double layer_change_cost_m);
+    const std::vector<std::vector<double>>& distances, const std::vector<Sector>& sectors);
+
+/// The order with each run of consecutive sectors of one layer (min corner z)
+/// stably partitioned into those holding structure first, so that structure
+/// leads within a layer without splitting the layer's run.
+void structureFirstWithinLayers(std::vector<int>& order, const std::vector<Sector>& sectors);
 
 /// Cost of an unreachable pair in the sector tour (the solvers need finite
 /// costs): such sectors are visited last.

@@ -234,40 +234,64 @@ TEST_F(SectorOrder, UnreachableSectorsComeLast) {
   EXPECT_EQ(sectorOrder(0, {1, 2, 3}, d, *solver, 1.0), (std::vector<int>{2, 3, 1}));
 }
 
-TEST_F(SectorOrder, LayerByLayerFinishesTheRobotsLayerFirst) {
-  // Two layers of three sectors, 10 m apart across and 5 m up: the shortest
-  // open path from sector 0 zigzags up and down (35 m), the layer-major one
-  // flies the bottom layer out first and comes back along the top (45 m).
-  const auto sectors = makeSectors(Aabb{Vec3(0, 0, 0), Vec3(30, 10, 10)}, Vec3(10, 10, 5));
-  ASSERT_EQ(sectors.size(), 6u);
-  std::vector<std::vector<double>> d(6, std::vector<double>(6));
-  for (int i = 0; i < 6; ++i) {
-    for (int j = 0; j < 6; ++j) {
-      const Vec3 a = 0.5 * (sectors[i].box_W.min + sectors[i].box_W.max);
-      const Vec3 b = 0.5 * (sectors[j].box_W.min + sectors[j].box_W.max);
-      d[i][j] = (a - b).norm();
+/// Distances between the centres of the sectors' boxes.
+std::vector<std::vector<double>> centreDistances(const std::vector<Sector>& sectors) {
+  std::vector<std::vector<double>> d(sectors.size(), std::vector<double>(sectors.size()));
+  for (std::size_t i = 0; i < sectors.size(); ++i) {
+    for (std::size_t j = 0; j < sectors.size(); ++j) {
+      d[i][j] = (0.5 * (sectors[i].box_W.min + sectors[i].box_W.max) -
+                 0.5 * (sectors[j].box_W.min + sectors[j].box_W.max))
+                    .norm();
     }
   }
-  d[0][2] = d[2][0] = std::numeric_limits<double>::infinity();  // stays unreachable
-  const auto layered = layerMajorDistances(d, sectors, 5.0, 1e4);
-  EXPECT_DOUBLE_EQ(layered[0][1], 10.0);
-  EXPECT_DOUBLE_EQ(layered[0][3], 5.0 + 1e4);
-  EXPECT_DOUBLE_EQ(layered[1][5], d[1][5] + 1e4);
-  EXPECT_TRUE(std::isinf(layered[0][2]));
-  d[0][2] = d[2][0] = 20.0;
+  return d;
+}
+
+TEST_F(SectorOrder, LayerByLayerVisitsEachLayerInOneRunTheRobotsFirst) {
+  // Three layers of two sectors, 10 m across and 5 m up, the top one clipped
+  // to 2 m: ids 0 1 (z 0-5), 2 3 (z 5-10), 4 5 (z 10-12).
+  const auto sectors = makeSectors(Aabb{Vec3(0, 0, 0), Vec3(20, 10, 12)}, Vec3(10, 10, 5));
+  ASSERT_EQ(sectors.size(), 6u);
+  auto d = centreDistances(sectors);
   auto solver = make("two_opt");
-  const std::vector<int> all{1, 2, 3, 4, 5};
-  EXPECT_EQ(sectorOrder(0, all, d, *solver, 1.0).front(), 3);
-  EXPECT_EQ(sectorOrder(0, all, layerMajorDistances(d, sectors, 5.0, 1e4), *solver, 1.0),
-            (std::vector<int>{1, 2, 5, 4, 3}));
-  // From the top layer's middle: both of its other sectors before any below.
-  const auto from_top =
-      sectorOrder(4, {0, 1, 2, 3, 5}, layerMajorDistances(d, sectors, 5.0, 1e4), *solver, 1.0);
-  ASSERT_EQ(from_top.size(), 5u);
-  EXPECT_EQ(std::min(from_top[0], from_top[1]), 3);
-  EXPECT_EQ(std::max(from_top[0], from_top[1]), 5);
-  EXPECT_THROW(layerMajorDistances(d, sectors, 0.0, 1e4), std::invalid_argument);
-  EXPECT_THROW(layerMajorDistances(d, {sectors[0]}, 5.0, 1e4), std::invalid_argument);
+  const auto layer = [](int id) { return id / 2; };
+  const auto runs = [&](const std::vector<int>& order, int start) {
+    std::vector<int> layers{layer(start)};
+    for (const int id : order) {
+      if (layer(id) != layers.back()) layers.push_back(layer(id));
+    }
+    return layers;
+  };
+  // From the middle layer the shortest open path splits it (2, 4, 5, 3, 1, 0:
+  // 32 m, against 42 m for any path that finishes it first).
+  EXPECT_GT(runs(sectorOrder(2, {0, 1, 3, 4, 5}, d, *solver, 1.0), 2).size(), 3u);
+  for (const int start : {0, 2, 3, 5}) {
+    std::vector<int> rest;
+    for (int id = 0; id < 6; ++id) {
+      if (id != start) rest.push_back(id);
+    }
+    const auto order = sectorOrder(start, rest, layerMajorDistances(d, sectors), *solver, 1.0);
+    ASSERT_EQ(order.size(), 5u) << "from " << start;
+    EXPECT_EQ(layer(order.front()), layer(start)) << "from " << start;
+    EXPECT_EQ(runs(order, start).size(), 3u) << "from " << start << ": a layer split";
+  }
+  // The cost per change exceeds any path through the finite distances; an
+  // unreachable pair stays unreachable.
+  d[0][5] = d[5][0] = std::numeric_limits<double>::infinity();
+  const auto layered = layerMajorDistances(d, sectors);
+  EXPECT_DOUBLE_EQ(layered[0][1], 10.0);
+  EXPECT_TRUE(std::isinf(layered[0][5]));
+  EXPECT_GT(layered[0][2] - d[0][2], 5 * 10.0);
+  EXPECT_DOUBLE_EQ(layered[0][4] - d[0][4], layered[0][2] - d[0][2]);  // per change, not per layer
+  EXPECT_THROW(layerMajorDistances(d, {sectors[0]}), std::invalid_argument);
+}
+
+TEST_F(SectorOrder, StructureLeadsWithinEachLayerRun) {
+  auto sectors = makeSectors(Aabb{Vec3(0, 0, 0), Vec3(30, 10, 10)}, Vec3(10, 10, 5));
+  for (const int id : {1, 5}) sectors[id].has_structure = true;
+  std::vector<int> order{0, 1, 2, 5, 4, 3};  // bottom 0 1 2, then top 5 4 3
+  structureFirstWithinLayers(order, sectors);
+  EXPECT_EQ(order, (std::vector<int>{1, 0, 2, 5, 4, 3}));
 }
 
 TEST_F(SectorOrder, RejectsUnknownIds) {

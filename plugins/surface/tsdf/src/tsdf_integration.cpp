@@ -313,6 +313,8 @@ class VoxelProjector {
   /// so the result is the same to the bit.
   RowProjection projectRow(const Eigen::Vector3f& row_C) const {
     RowProjection r;
+    // Unrolled, a loop of kBlockSide would reach the vectoriser as straight
+    // code, of which it packs only part.
 #pragma GCC unroll 1
     for (int x = 0; x < kBlockSide; ++x) {
       const float fx_index = static_cast<float>(x);
@@ -346,7 +348,7 @@ class VoxelProjector {
       }
     }
     int count = 0;
-#pragma GCC unroll 1
+#pragma GCC unroll 1  // as in projectRow
     for (int x = 0; x < kBlockSide; ++x) {
       const float sdf = (measured[x] - r.z[x]) * r.norm[x] * r.inv_z[x];
       // Not where nothing was measured, nor hidden behind the surface (a
