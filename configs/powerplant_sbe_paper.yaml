@@ -30,5 +30,6 @@ planner:
   # IV.A: the shortest sector tour, every passed sector visited.
   structure_first: false
   visit_passed_sectors: true
+  layer_by_layer: false
   # IV.C: P_surf as the analysis gives it.
   drop_free_tentative_points: false
