@@ -14,6 +14,9 @@ namespace {
 // Cell counts are ceil(extent / size); the slack keeps 20 m / 10 m at 2.
 constexpr double kCountSlack = 1e-9;
 
+/// A sector's layer: the sectors of one height band share their min corner z.
+double layerOf(const Sector& sector) { return sector.box_W.min.z(); }
+
 using Index = Eigen::Vector3i;
 
 int cellsAlong(double extent_m, double size_m) {
@@ -296,18 +299,21 @@ std::vector<std::vector<double>> layerMajorDistances(
   std::vector<std::vector<double>> out = distances;
   for (std::size_t i = 0; i < sectors.size(); ++i) {
     for (std::size_t j = 0; j < sectors.size(); ++j) {
-      if (sectors[i].box_W.min.z() != sectors[j].box_W.min.z()) out[i][j] += change_cost_m;
+      if (layerOf(sectors[i]) != layerOf(sectors[j])) out[i][j] += change_cost_m;
     }
   }
   return out;
 }
 
 void structureFirstWithinLayers(std::vector<int>& order, const std::vector<Sector>& sectors) {
-  const auto layer = [&](int id) { return sectors.at(static_cast<std::size_t>(id)).box_W.min.z(); };
+  const auto sector = [&](int id) -> const Sector& {
+    return sectors.at(static_cast<std::size_t>(id));
+  };
   for (auto run = order.begin(); run != order.end();) {
+    const double layer = layerOf(sector(*run));
     const auto end =
-        std::find_if(run, order.end(), [&](int id) { return layer(id) != layer(*run); });
-    std::stable_partition(run, end, [&](int id) { return sectors[id].has_structure; });
+        std::find_if(run, order.end(), [&](int id) { return layerOf(sector(id)) != layer; });
+    std::stable_partition(run, end, [&](int id) { return sector(id).has_structure; });
     run = end;
   }
 }
